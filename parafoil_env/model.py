@@ -1,0 +1,160 @@
+"""`ParafoilModel`: validated, batched access to the 9-DOF dynamics of `dynamics.py`."""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+
+from parafoil_env import dynamics as dyn
+from parafoil_env import tables
+from parafoil_env.params import ParafoilParams
+
+STATE_NAMES = ("xc", "yc", "zc", "phi_b", "theta_b", "psi_b", "phi_p", "theta_p", "psi_p",
+               "pb", "qb", "rb", "pp", "qp", "rp", "uc", "vc", "wc")
+STATE_INDEX = {name: i for i, name in enumerate(STATE_NAMES)}
+N_STATE = 18
+DELTA_A_MAX = 0.24
+# the batched RK4 step runs on all cores from this many states up
+_PARALLEL_FROM = 256
+
+
+def _as_rows(array, width, name):
+    a = np.asarray(array, dtype=np.float64)
+    single = a.ndim == 1
+    rows = a.reshape(1, -1) if single else a
+    if rows.ndim != 2 or rows.shape[1] != width:
+        raise ValueError(f"{name} must have shape ({width},) or (N, {width}), got {a.shape}")
+    if not np.isfinite(rows).all():
+        raise ValueError(f"{name} must be finite, got non-finite values")
+    return np.ascontiguousarray(rows), single
+
+
+def check_controls(controls):
+    """Controls (delta_s, delta_a) as (N, 2) rows; raise ValueError when out of range."""
+    rows, single = _as_rows(controls, 2, "controls (delta_s, delta_a)")
+    ds, da = rows[:, 0], rows[:, 1]
+    if ds.min() < 0.0 or ds.max() > 1.0:
+        raise ValueError(f"delta_s must lie in [0, 1], got {ds.min() if ds.min() < 0 else ds.max()}")
+    if np.abs(da).max() > DELTA_A_MAX:
+        raise ValueError(f"delta_a must lie in [-{DELTA_A_MAX}, {DELTA_A_MAX}], got {da[np.abs(da).argmax()]}")
+    return rows, single
+
+
+class ParafoilModel:
+    """The 9-DOF parafoil-payload model of Prakash and Ananthkrishnan (AIAA 2006-6130).
+
+    State (18,) or (N, 18) in `STATE_NAMES` order (NED, SI, radians); controls
+    (delta_s, delta_a) with delta_s in [0, 1] and delta_a in [-0.24, 0.24];
+    optional wind: inertial air velocity (3,) or (N, 3).
+    """
+
+    def __init__(self, params: ParafoilParams | None = None):
+        self.params = ParafoilParams.paper() if params is None else params
+        self._P = dyn.pack(self.params)
+        self._knots, self._coef, self._levels = tables.build(self.params)
+        self._threads = max(1, min(os.cpu_count() or 1, 64))
+
+    def __repr__(self):
+        return f"ParafoilModel(rigging_deg={self.params.rigging_deg:.3g})"
+
+    def _batch(self, state, controls, wind):
+        x, single = _as_rows(state, N_STATE, "state")
+        u, _ = check_controls(controls)
+        n = max(x.shape[0], u.shape[0])
+        x = np.broadcast_to(x, (n, N_STATE))
+        u = np.ascontiguousarray(np.broadcast_to(u, (n, 2)))
+        w = np.zeros((n, 3)) if wind is None else np.ascontiguousarray(
+            np.broadcast_to(_as_rows(wind, 3, "wind")[0], (n, 3)))
+        return np.ascontiguousarray(x), u, w, single and n == 1
+
+    def derivatives(self, state, controls, wind=None):
+        """(state_dot, joint_force) of Eqs. 1-4; joint_force is Fc, the force the
+        link exerts on the canopy in inertial axes (the payload feels -Fc)."""
+        x, u, w, single = self._batch(state, controls, wind)
+        xdot = np.empty_like(x)
+        fc = np.empty((x.shape[0], 3))
+        dyn.derivative_batch(x, u, w, self._P, self._knots, self._coef, self._levels, xdot, fc)
+        return (xdot[0], fc[0]) if single else (xdot, fc)
+
+    def step(self, state, controls, dt=0.02, wind=None, stage_controls=None):
+        """One RK4 step of `dt` seconds: (next_state, joint_force at the start).
+
+        Controls are held over the step unless `stage_controls` (N, 3, 2) gives
+        them at t, t + dt/2 and t + dt (a time schedule sampled at RK4 stages).
+        """
+        x, u, w, single = self._batch(state, controls, wind)
+        if stage_controls is None:
+            stages = np.repeat(u[:, None, :], 3, axis=1)
+        else:
+            stages = np.ascontiguousarray(np.broadcast_to(stage_controls, (x.shape[0], 3, 2)))
+            check_controls(stages.reshape(-1, 2))
+        return self._rk4(x, stages, w, dt, single)
+
+    def _rk4(self, x, stages, w, dt, single=False):
+        """RK4 on validated rows (used by `step` and the environments)."""
+        if not (math.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
+        out = np.empty_like(x)
+        fc = np.empty((x.shape[0], 3))
+        args = (x, stages, w, float(dt), self._P, self._knots, self._coef, self._levels, out, fc)
+        if x.shape[0] >= _PARALLEL_FROM and self._threads > 1:
+            dyn.rk4_batch_parallel(*args, 4 * self._threads)
+        else:
+            dyn.rk4_batch(*args)
+        return (out[0], fc[0]) if single else (out, fc)
+
+    def eq21(self, state, delta_s, side=1.0, wind=None):
+        """The pieces of Eq. 21, A X = B0 + B_da delta_a, at one state.
+
+        X = [dOmega_b, dOmega_p, dVc, Fc] (Eq. 4 ordering). B_da holds the loads
+        per unit delta_a for delta_a of sign `side` (the longitudinal delta_a
+        terms take |delta_a|, so B is linear in delta_a on each side of zero).
+        Built from the same kernels as `derivatives`.
+        """
+        x, _ = _as_rows(state, N_STATE, "state")
+        check_controls((delta_s, 0.0))
+        w = np.zeros(3) if wind is None else _as_rows(wind, 3, "wind")[0][0]
+        tb, tp, b1, b2, b3, b4 = dyn.eq4_rhs(x[0], float(delta_s), 0.0, w, self._P, self._knots,
+                                             self._coef, self._levels)
+        f_da, m_da = dyn.delta_a_loads(x[0], w, 1.0 if side >= 0 else -1.0, self._P)
+        b_da = np.zeros(12)
+        b_da[3:6] = f_da
+        b_da[9:12] = m_da
+        return self.eq4_matrix(tb, tp), np.concatenate([b1, b2, b3, b4]), b_da
+
+    def eq4_matrix(self, tb, tp):
+        """The 12 x 12 matrix of Eq. 4 for direction cosines Tb, Tp (9-tuples)."""
+        P = self._P
+        tb, tp = np.reshape(tb, (3, 3)), np.reshape(tp, (3, 3))
+        rcb = dyn._skew([0.0, 0.0, P[dyn.RB]])
+        rcp = dyn._skew([P[dyn.RCPX], 0.0, P[dyn.RCPZ]])
+        mpf = np.diag(P[dyn.MPF:dyn.MPF + 3])
+        a = np.zeros((12, 12))
+        a[0:3, 0:3] = -P[dyn.MB] * rcb
+        a[0:3, 6:9] = P[dyn.MB] * tb
+        a[0:3, 9:12] = tb
+        a[3:6, 3:6] = -mpf @ rcp
+        a[3:6, 6:9] = mpf @ tp
+        a[3:6, 9:12] = -tp
+        a[6:9, 0:3] = np.diag(P[dyn.IB:dyn.IB + 3])
+        a[6:9, 9:12] = -rcb @ tb
+        a[9:12, 3:6] = np.diag(P[dyn.JP:dyn.JP + 3])
+        a[9:12, 9:12] = rcp @ tp
+        return a
+
+    def outputs(self, state, controls, wind=None):
+        """Named outputs: alpha_p, beta_p, gamma (glide angle, positive in descent),
+        Vp, Vb (airspeeds), alpha_b, height (-zc), joint_force (N, 3), CG positions
+        of payload (x_b, y_b, z_b) and canopy (x_p, y_p, z_p). Arrays per row."""
+        x, u, w, single = self._batch(state, controls, wind)
+        out = np.empty((x.shape[0], len(dyn.OUTPUT_NAMES)))
+        dyn.outputs_batch(x, w, self._P, out)
+        _, fc = self.derivatives(x, u, w)
+        named = {name: out[:, i] for i, name in enumerate(dyn.OUTPUT_NAMES)}
+        named["height"] = -x[:, 2]
+        named["joint_force"] = fc
+        if single:
+            named = {k: (v[0] if v.ndim == 1 else v[0]) for k, v in named.items()}
+        return named
