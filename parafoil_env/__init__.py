@@ -2,6 +2,9 @@
 
 from parafoil_env.model import STATE_INDEX, STATE_NAMES, ParafoilModel
 from parafoil_env.params import ParafoilParams
+from parafoil_env.simulate import Schedule, Trajectory, simulate
+from parafoil_env.trim import Trim, find_trim
 
-__all__ = ["ParafoilModel", "ParafoilParams", "STATE_NAMES", "STATE_INDEX"]
+__all__ = ["ParafoilModel", "ParafoilParams", "STATE_NAMES", "STATE_INDEX", "Schedule",
+           "Trajectory", "simulate", "Trim", "find_trim"]
 __version__ = "0.1.0"

@@ -6,7 +6,7 @@ dynamics kernel; kept apart so that the physics reads as the paper's equations.
 
 from numba import njit
 
-_jit = njit(cache=True, inline="always")
+_jit = njit(cache=True, inline="always", error_model="numpy")
 
 
 @_jit

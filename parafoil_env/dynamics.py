@@ -65,48 +65,50 @@ def pack(p):
     return out
 
 
-_jit = njit(cache=True)
+_jit = njit(cache=True, error_model="numpy")
+_inline = njit(cache=True, error_model="numpy", inline="always")
 
 
-@_jit
-def dcm(phi, theta, psi):
-    """Inertial-to-body direction cosines, 3-2-1 Euler angles (Eqs. 11-12)."""
+@_inline
+def attitude(phi, theta, psi):
+    """Inertial-to-body direction cosines of 3-2-1 Euler angles (Eqs. 11-12), and
+    (sin phi, cos phi, sin theta, cos theta) for the Euler rates."""
     cf, sf = math.cos(phi), math.sin(phi)
     ct, st = math.cos(theta), math.sin(theta)
     cp, sp = math.cos(psi), math.sin(psi)
-    return (ct * cp, ct * sp, -st,
-            sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct,
-            cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct)
+    return ((ct * cp, ct * sp, -st,
+             sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct,
+             cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct), (sf, cf, st, ct))
 
 
-@_jit
-def euler_rates(phi, theta, p, q, r):
-    """Euler-angle rates from body rates (Eqs. 2-3)."""
-    cf, sf = math.cos(phi), math.sin(phi)
-    ct = math.cos(theta)
+@_inline
+def euler_rates(trig, p, q, r):
+    """Euler-angle rates from body rates (Eqs. 2-3); trig from `attitude`."""
+    sf, cf, st, ct = trig
     qr = q * sf + r * cf
-    return (p + qr * math.sin(theta) / ct, q * cf - r * sf, qr / ct)
+    return (p + qr * st / ct, q * cf - r * sf, qr / ct)
 
 
-@_jit
+@_inline
 def body_velocities(x, w, P):
     """Direction cosines and air-relative velocities of the bodies (Eqs. 11-14).
 
-    Returns Tb, Tp, vcb (= Tb Va), vcp (= Tp Va), vb, vp with Va = Vc - wind;
+    Returns Tb, Tp, vcb (= Tb Va), vcp (= Tp Va), vb, vp with Va = Vc - wind,
+    and both bodies' attitude trigonometry;
     vb = Tb Va + Omega_b x Rcb (Eq. 13), vp = Tp Va + Omega_p x Rcp (Eq. 14,
     with Omega_p where the paper prints Omega_b).
     """
-    tb = dcm(x[3], x[4], x[5])
-    tp = dcm(x[6], x[7], x[8])
+    tb, trig_b = attitude(x[3], x[4], x[5])
+    tp, trig_p = attitude(x[6], x[7], x[8])
     va = (x[15] - w[0], x[16] - w[1], x[17] - w[2])
     vcb = v3.mv(tb, va)
     vcp = v3.mv(tp, va)
     vb = v3.add(vcb, v3.cross((x[9], x[10], x[11]), (0.0, 0.0, P[RB])))
     vp = v3.add(vcp, v3.cross((x[12], x[13], x[14]), (P[RCPX], 0.0, P[RCPZ])))
-    return tb, tp, vcb, vcp, vb, vp
+    return tb, tp, vcb, vcp, vb, vp, (trig_b, trig_p)
 
 
-@_jit
+@_inline
 def canopy_loads(vp, coeffs, P):
     """Canopy aerodynamic force and moment at its CG (Eq. 8) for coefficients
     (CL, CD, CY, Cl, Cm, Cn): CX, CZ from lift and drag (Eq. 17), and the
@@ -123,7 +125,7 @@ def canopy_loads(vp, coeffs, P):
             (qs * P[SPAN] * cll, qs * (P[CHORD] * cm - P[XPA] * cz), qs * P[SPAN] * cn))
 
 
-@_jit
+@_inline
 def canopy_coefficients(x, vp, ds, da, P, knots, coef, levels):
     """Eq. 17: tables in (alpha_p, delta_s), Table 2 derivatives; |delta_a| in the
     longitudinal terms so that left and right turns mirror (READING.md)."""
@@ -146,19 +148,20 @@ def canopy_coefficients(x, vp, ds, da, P, knots, coef, levels):
             P[CNB] * beta_deg + P[CNP] * ph + P[CNR] * rh + P[CN_DA] * da)
 
 
-@_jit
+@_inline
 def delta_a_loads(x, w, side, P):
     """The delta_a column of Eq. 21 (B_da's canopy rows): loads per unit delta_a
     for delta_a of sign `side` (the longitudinal terms use |delta_a|)."""
-    _, _, _, _, _, vp = body_velocities(x, w, P)
+    vp = body_velocities(x, w, P)[5]
     coeffs = (P[CL_DA] * side, P[CD_DA] * side, P[CY_DA], P[CLL_DA], P[CM_DA] * side, P[CN_DA])
     return canopy_loads(vp, coeffs, P)
 
 
-@_jit
+@_inline
 def eq4_rhs(x, ds, da, w, P, knots, coef, levels):
-    """Direction cosines and the right-hand side B1..B4 of Eq. 4."""
-    tb, tp, vcb, vcp, vb, vp = body_velocities(x, w, P)
+    """Direction cosines, the right-hand side B1..B4 of Eq. 4 and the attitude
+    trigonometry."""
+    tb, tp, vcb, vcp, vb, vp, trig = body_velocities(x, w, P)
     ob = (x[9], x[10], x[11])
     op = (x[12], x[13], x[14])
     rcb = (0.0, 0.0, P[RB])
@@ -187,10 +190,10 @@ def eq4_rhs(x, ds, da, w, P, knots, coef, levels):
     b4 = v3.sub(map_, v3.cross(op, v3.hadamard((P[JP], P[JP + 1], P[JP + 2]), op)))
     if P[MUNK] != 0.0:
         b4 = v3.sub(b4, v3.cross(vp, v3.hadamard(mf, vp)))           # Munk moment
-    return tb, tp, b1, b2, b3, b4
+    return tb, tp, b1, b2, b3, b4, trig
 
 
-@_jit
+@_inline
 def solve_eq4(tb, tp, b1, b2, b3, b4, P):
     """Solve Eq. 4 through its structure instead of a 12 x 12 solve.
 
@@ -219,14 +222,14 @@ def solve_eq4(tb, tp, b1, b2, b3, b4, P):
     return dob, dop, dvc, fc
 
 
-@_jit
+@_inline
 def derivative(x, ds, da, w, P, knots, coef, levels, out):
     """Write d(state)/dt into `out` (Eqs. 1-4); return the joint force Fc."""
-    tb, tp, b1, b2, b3, b4 = eq4_rhs(x, ds, da, w, P, knots, coef, levels)
+    tb, tp, b1, b2, b3, b4, trig = eq4_rhs(x, ds, da, w, P, knots, coef, levels)
     dob, dop, dvc, fc = solve_eq4(tb, tp, b1, b2, b3, b4, P)
     out[0], out[1], out[2] = x[15], x[16], x[17]                      # Eq. 1
-    out[3], out[4], out[5] = euler_rates(x[3], x[4], x[9], x[10], x[11])     # Eq. 2
-    out[6], out[7], out[8] = euler_rates(x[6], x[7], x[12], x[13], x[14])    # Eq. 3
+    out[3], out[4], out[5] = euler_rates(trig[0], x[9], x[10], x[11])     # Eq. 2
+    out[6], out[7], out[8] = euler_rates(trig[1], x[12], x[13], x[14])    # Eq. 3
     out[9], out[10], out[11] = dob
     out[12], out[13], out[14] = dop
     out[15], out[16], out[17] = dvc
@@ -240,7 +243,7 @@ def derivative_batch(X, U, W, P, knots, coef, levels, XDOT, FC):
                                                   levels, XDOT[i])
 
 
-@_jit
+@_inline
 def rk4_one(x, u, w, dt, P, knots, coef, levels, k, xs, out):
     """One classical RK4 step; u holds the controls at t, t + dt/2, t + dt (3, 2).
     k (4, 18) and xs (18,) are scratch. Returns Fc at the start of the step."""
@@ -277,7 +280,7 @@ def rk4_batch(X, U, W, dt, P, knots, coef, levels, OUT, FC):
     rk4_rows(X, U, W, dt, P, knots, coef, levels, OUT, FC, 0, X.shape[0])
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def rk4_batch_parallel(X, U, W, dt, P, knots, coef, levels, OUT, FC, n_chunks):
     """`rk4_batch` split over threads in `n_chunks` contiguous blocks."""
     n = X.shape[0]
@@ -299,7 +302,7 @@ def outputs_batch(X, W, P, OUT):
     """
     for i in range(X.shape[0]):
         x = X[i]
-        tb, tp, _, _, vb, vp = body_velocities(x, W[i], P)
+        tb, tp, _, _, vb, vp, _ = body_velocities(x, W[i], P)
         vpn = math.sqrt(v3.dot(vp, vp))
         vbn = math.sqrt(v3.dot(vb, vb))
         alpha = math.atan2(vp[2], vp[0])

@@ -17,7 +17,7 @@ STATE_INDEX = {name: i for i, name in enumerate(STATE_NAMES)}
 N_STATE = 18
 DELTA_A_MAX = 0.24
 # the batched RK4 step runs on all cores from this many states up
-_PARALLEL_FROM = 256
+_PARALLEL_FROM = 32
 
 
 def _as_rows(array, width, name):
@@ -60,14 +60,18 @@ class ParafoilModel:
         return f"ParafoilModel(rigging_deg={self.params.rigging_deg:.3g})"
 
     def _batch(self, state, controls, wind):
+        """Validated, writable C-contiguous (N, 18), (N, 2), (N, 3) rows."""
         x, single = _as_rows(state, N_STATE, "state")
         u, _ = check_controls(controls)
-        n = max(x.shape[0], u.shape[0])
-        x = np.broadcast_to(x, (n, N_STATE))
-        u = np.ascontiguousarray(np.broadcast_to(u, (n, 2)))
-        w = np.zeros((n, 3)) if wind is None else np.ascontiguousarray(
-            np.broadcast_to(_as_rows(wind, 3, "wind")[0], (n, 3)))
-        return np.ascontiguousarray(x), u, w, single and n == 1
+        w = np.zeros((1, 3)) if wind is None else _as_rows(wind, 3, "wind")[0]
+        n = max(x.shape[0], u.shape[0], w.shape[0])
+        rows = [r if r.shape[0] == n else np.repeat(r, n, axis=0) if r.shape[0] == 1 else None
+                for r in (x, u, w)]
+        if any(r is None for r in rows):
+            raise ValueError(f"state, controls and wind rows do not broadcast: "
+                             f"{x.shape[0]}, {u.shape[0]}, {w.shape[0]}")
+        x, u, w = (np.require(r, np.float64, ("C", "W")) for r in rows)
+        return x, u, w, single and n == 1
 
     def derivatives(self, state, controls, wind=None):
         """(state_dot, joint_force) of Eqs. 1-4; joint_force is Fc, the force the
@@ -116,7 +120,7 @@ class ParafoilModel:
         x, _ = _as_rows(state, N_STATE, "state")
         check_controls((delta_s, 0.0))
         w = np.zeros(3) if wind is None else _as_rows(wind, 3, "wind")[0][0]
-        tb, tp, b1, b2, b3, b4 = dyn.eq4_rhs(x[0], float(delta_s), 0.0, w, self._P, self._knots,
+        tb, tp, b1, b2, b3, b4, _ = dyn.eq4_rhs(x[0], float(delta_s), 0.0, w, self._P, self._knots,
                                              self._coef, self._levels)
         f_da, m_da = dyn.delta_a_loads(x[0], w, 1.0 if side >= 0 else -1.0, self._P)
         b_da = np.zeros(12)

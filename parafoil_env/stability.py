@@ -46,7 +46,7 @@ def symmetry_generators(state):
     g[12, 0], g[13, 0] = -x[16], x[15]
     # payload yaw about its own z axis: Euler rates of a unit body z rate; the
     # payload's body rates are re-expressed in the turned frame
-    g[0:3, 1] = euler_rates(x[3], x[4], 0.0, 0.0, 1.0)
+    g[0:3, 1] = euler_rates((np.sin(x[3]), np.cos(x[3]), np.sin(x[4]), np.cos(x[4])), 0.0, 0.0, 1.0)
     g[6, 1], g[7, 1] = x[10], -x[9]
     return g
 

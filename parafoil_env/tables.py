@@ -29,7 +29,7 @@ def build(params):
     return knots, np.ascontiguousarray(coef), levels
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def lookup(alpha, ds, knots, coef, levels):
     """(CL, CD, Cm_c/4) at alpha_p (rad) and delta_s in [0, 1]."""
     a = min(max(alpha, knots[0]), knots[-1])
