@@ -50,7 +50,8 @@ def pack(p):
     out[[RHO, G, SPAN, CHORD, SP, SB, XPA, MB, MP]] = (
         p.rho, p.g, p.span, p.chord, p.canopy_area, p.payload_area, p.cg_to_ac,
         p.payload_mass, p.canopy_mass)
-    out[[RB, RCPX, RCPZ, CDB, CDL]] = rcb[2], rcp[0], rcp[2], p.payload_drag_coefficient, p.line_drag_coefficient
+    out[[RB, RCPX, RCPZ, CDB, CDL]] = (rcb[2], rcp[0], rcp[2], p.payload_drag_coefficient,
+                                       p.line_drag_coefficient)
     out[CYB:CMQ + 1] = (p.CY_beta, p.CY_r, p.Cl_beta, p.Cl_p, p.Cl_r, p.Cn_beta, p.Cn_p, p.Cn_r,
                         p.CL_da, p.CD_da, p.CY_da, p.Cm_da, p.Cl_da, p.Cn_da, p.Cm_q)
     out[AERO] = 1.0 if p.aerodynamics else 0.0

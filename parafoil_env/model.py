@@ -36,9 +36,11 @@ def check_controls(controls):
     rows, single = _as_rows(controls, 2, "controls (delta_s, delta_a)")
     ds, da = rows[:, 0], rows[:, 1]
     if ds.min() < 0.0 or ds.max() > 1.0:
-        raise ValueError(f"delta_s must lie in [0, 1], got {ds.min() if ds.min() < 0 else ds.max()}")
+        bad = ds.min() if ds.min() < 0 else ds.max()
+        raise ValueError(f"delta_s must lie in [0, 1], got {bad}")
     if np.abs(da).max() > DELTA_A_MAX:
-        raise ValueError(f"delta_a must lie in [-{DELTA_A_MAX}, {DELTA_A_MAX}], got {da[np.abs(da).argmax()]}")
+        bad = da[np.abs(da).argmax()]
+        raise ValueError(f"delta_a must lie in [-{DELTA_A_MAX}, {DELTA_A_MAX}], got {bad}")
     return rows, single
 
 
@@ -162,3 +164,24 @@ class ParafoilModel:
         if single:
             named = {k: (v[0] if v.ndim == 1 else v[0]) for k, v in named.items()}
         return named
+
+    def mechanical_energy(self, state):
+        """Kinetic (apparent and included air mass included) plus potential energy (J).
+
+        T = 1/2 mb |vb|^2 + 1/2 Ob.Ib Ob + 1/2 vp.(mp I + MF) vp + 1/2 Op.Jp Op and
+        V = g (mb h_b + mp h_p): gravity acts on the real masses only. Conserved by
+        the model with aerodynamics off and the Munk moment on (docs/MODEL.md).
+        """
+        x, single = _as_rows(state, N_STATE, "state")
+        P = self._P
+        out = np.empty((x.shape[0], len(dyn.OUTPUT_NAMES)))
+        dyn.outputs_batch(x, np.zeros((x.shape[0], 3)), P, out)
+        energy = np.empty(x.shape[0])
+        for i, row in enumerate(x):
+            vb, vp = dyn.body_velocities(row, np.zeros(3), P)[4:6]
+            ob, op = row[9:12], row[12:15]
+            energy[i] = 0.5 * (P[dyn.MB] * np.dot(vb, vb) + np.dot(ob, P[dyn.IB:dyn.IB + 3] * ob)
+                               + np.dot(vp, P[dyn.MPF:dyn.MPF + 3] * np.asarray(vp))
+                               + np.dot(op, P[dyn.JP:dyn.JP + 3] * op))
+        energy -= P[dyn.G] * (P[dyn.MB] * out[:, 8] + P[dyn.MP] * out[:, 11])
+        return energy[0] if single else energy

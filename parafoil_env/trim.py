@@ -128,15 +128,15 @@ def find_trim(model, delta_s=0.0, alpha_range_deg=(-5.0, 80.0), step_deg=0.25):
         z = sl.solve(a, guess)
         slices.append(z)
         guess = z if z is not None else guess
-    values = [sl.pitch_residual(a, z) for a, z in zip(alphas, slices)]
+    values = [sl.pitch_residual(a, z) for a, z in zip(alphas, slices, strict=True)]
     trims = []
     for i in range(alphas.size - 1):
         f0, f1 = values[i], values[i + 1]
         if not (np.isfinite(f0) and np.isfinite(f1)) or f0 * f1 > 0:
             continue
         z0 = slices[i]
-        alpha = brentq(lambda a: sl.pitch_residual(a, sl.solve(a, z0)), alphas[i], alphas[i + 1],
-                       xtol=1e-14)
+        alpha = brentq(lambda a, z0=z0: sl.pitch_residual(a, sl.solve(a, z0)), alphas[i],
+                       alphas[i + 1], xtol=1e-14)
         z = sl.solve(alpha, z0)
         x = _polish(model, sl.state(alpha, z), (delta_s, 0.0))
         trims.append(make_trim(model, x, (delta_s, 0.0)))
