@@ -159,6 +159,22 @@ def delta_a_loads(x, w, side, P):
 
 
 @_inline
+def aerodynamic_loads(x, vb, vcp, vp, ds, da, P, knots, coef, levels):
+    """Payload drag (payload frame), canopy force and moment at its CG (canopy
+    frame, line drag included); zero with aerodynamics off."""
+    if P[AERO] == 0.0:
+        return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+    # Eq. 7 with the drag opposing the motion (the paper drops the minus)
+    fab = v3.scale(-0.5 * P[RHO] * math.sqrt(v3.dot(vb, vb)) * P[SB] * P[CDB], vb)
+    fap, map_ = canopy_loads(vp, canopy_coefficients(x, vp, ds, da, P, knots, coef, levels), P)
+    # line drag at mid-line (Sec. III-B), arm -Rcp/2 from the canopy CG
+    half_rcp = (0.5 * P[RCPX], 0.0, 0.5 * P[RCPZ])
+    vl = v3.add(vcp, v3.cross((x[12], x[13], x[14]), half_rcp))
+    fl = v3.scale(-0.5 * P[RHO] * math.sqrt(v3.dot(vl, vl)) * P[SP] * P[CDL], vl)
+    return fab, v3.add(fap, fl), v3.add(map_, v3.cross(v3.scale(-1.0, half_rcp), fl))
+
+
+@_inline
 def eq4_rhs(x, ds, da, w, P, knots, coef, levels):
     """Direction cosines, the right-hand side B1..B4 of Eq. 4 and the attitude
     trigonometry."""
@@ -169,20 +185,10 @@ def eq4_rhs(x, ds, da, w, P, knots, coef, levels):
     rcp = (P[RCPX], 0.0, P[RCPZ])
     mf = (P[MF], P[MF + 1], P[MF + 2])
     g = P[G]
-    fab = (0.0, 0.0, 0.0)
-    fap = (0.0, 0.0, 0.0)
-    map_ = (0.0, 0.0, 0.0)
-    if P[AERO] != 0.0:
-        # Eq. 7 with the drag opposing the motion (the paper drops the minus)
-        fab = v3.scale(-0.5 * P[RHO] * math.sqrt(v3.dot(vb, vb)) * P[SB] * P[CDB], vb)
-        fap, map_ = canopy_loads(vp, canopy_coefficients(x, vp, ds, da, P, knots, coef, levels), P)
-        # line drag at mid-line (Sec. III-B), arm -Rcp/2 from the canopy CG
-        vl = v3.add(vcp, v3.cross(op, v3.scale(0.5, rcp)))
-        fl = v3.scale(-0.5 * P[RHO] * math.sqrt(v3.dot(vl, vl)) * P[SP] * P[CDL], vl)
-        fap = v3.add(fap, fl)
-        map_ = v3.add(map_, v3.cross(v3.scale(-0.5, rcp), fl))
+    fab, fap, map_ = aerodynamic_loads(x, vb, vcp, vp, ds, da, P, knots, coef, levels)
     fgb = v3.scale(P[MB] * g, (tb[2], tb[5], tb[8]))                 # Eq. 7
     fgp = v3.scale(P[MP] * g, (tp[2], tp[5], tp[8]))                 # Eq. 9
+    # B1..B4 of Eq. 4 (B4 with IF where the paper prints IM)
     b1 = v3.sub(v3.add(fab, fgb), v3.cross(ob, v3.scale(P[MB], v3.cross(ob, rcb))))
     b2 = v3.add(fap, fgp)
     b2 = v3.sub(b2, v3.cross(op, v3.hadamard((P[MPF], P[MPF + 1], P[MPF + 2]), v3.cross(op, rcp))))

@@ -130,6 +130,18 @@ class ParafoilModel:
         b_da[9:12] = m_da
         return self.eq4_matrix(tb, tp), np.concatenate([b1, b2, b3, b4]), b_da
 
+    def aerodynamic_loads(self, state, controls, wind=None):
+        """Aerodynamic loads per row: payload drag (payload frame), canopy force and
+        moment about its CG, line drag included (canopy frame), as (N, 3) arrays."""
+        x, u, w, single = self._batch(state, controls, wind)
+        loads = np.empty((3, x.shape[0], 3))
+        for i in range(x.shape[0]):
+            _, _, _, vcp, vb, vp, _ = dyn.body_velocities(x[i], w[i], self._P)
+            loads[:, i] = dyn.aerodynamic_loads(x[i], vb, vcp, vp, u[i, 0], u[i, 1], self._P,
+                                                self._knots, self._coef, self._levels)
+        names = ("payload_force", "canopy_force", "canopy_moment")
+        return {k: (v[0] if single else v) for k, v in zip(names, loads, strict=True)}
+
     def eq4_matrix(self, tb, tp):
         """The 12 x 12 matrix of Eq. 4 for direction cosines Tb, Tp (9-tuples)."""
         P = self._P
