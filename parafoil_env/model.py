@@ -94,7 +94,7 @@ class ParafoilModel:
         if stage_controls is None:
             stages = np.repeat(u[:, None, :], 3, axis=1)
         else:
-            stages = np.ascontiguousarray(np.broadcast_to(stage_controls, (x.shape[0], 3, 2)))
+            stages = np.array(np.broadcast_to(stage_controls, (x.shape[0], 3, 2)), dtype=np.float64)
             check_controls(stages.reshape(-1, 2))
         return self._rk4(x, stages, w, dt, single)
 
