@@ -215,23 +215,25 @@ def _panels(trajs, labels, series, title, path, ncols=2):
     plt.close(fig)
 
 
+def _identity(x):
+    return x
+
+
 def _time(name, scale=deg):
     return (lambda tr: tr.t, lambda tr: scale(tr[name]))
 
 
 def _canopy_series():
-    ident = (lambda x: x)
     return [("phi_p (deg)", *_time("phi_p")), ("theta_p (deg)", *_time("theta_p")),
             ("r_p (deg/s)", *_time("rp")), ("alpha_p (deg)", *_time("alpha_p")),
             ("beta_p (deg)", *_time("beta_p")), ("glide angle (deg)", *_time("gamma")),
             ("height vs range (m)", lambda tr: tr["xc"], lambda tr: tr["height"]),
             ("cross range vs range (m)", lambda tr: tr["xc"], lambda tr: tr["yc"]),
-            ("delta_s", *_time("delta_s", ident)), ("delta_a", *_time("delta_a", ident))]
+            ("delta_s", *_time("delta_s", _identity)), ("delta_a", *_time("delta_a", _identity))]
 
 
 def _joint_series():
-    ident = (lambda x: x)
-    series = [(f"{n} (m/s)", *_time(n, ident)) for n in ("uc", "vc", "wc")]
+    series = [(f"{n} (m/s)", *_time(n, _identity)) for n in ("uc", "vc", "wc")]
     series += [(f"F{c} (N)", lambda tr: tr.t, lambda tr, i=i: tr["joint_force"][:, i])
                for i, c in enumerate(("cx", "cy", "cz"))]
     series += [(f"{n} (deg)", *_time(n)) for n in ("phi_b", "theta_b", "psi_b", "psi_p")]
@@ -285,9 +287,9 @@ def figures(trajs, out):
             "Full symmetric brake 5-30 s, joint and payload (analogue of Fig. 6)", out / "fig06_flare_joint.png")
     flares = [trajs[f"flare_mu{mu}"] for mu in (6, 9, 12)]
     fig7 = [("theta_b (deg)", *_time("theta_b")), ("theta_p (deg)", *_time("theta_p")),
-            ("alpha_p (deg)", *_time("alpha_p")), ("delta_s", *_time("delta_s", lambda x: x)),
-            ("glide angle (deg)", *_time("gamma")), ("uc (m/s)", *_time("uc", lambda x: x)),
-            ("wc (m/s)", *_time("wc", lambda x: x))]
+            ("alpha_p (deg)", *_time("alpha_p")), ("delta_s", *_time("delta_s", _identity)),
+            ("glide angle (deg)", *_time("gamma")), ("uc (m/s)", *_time("uc", _identity)),
+            ("wc (m/s)", *_time("wc", _identity))]
     _panels(flares, ["mu = 6", "mu = 9", "mu = 12"], fig7, "Full brake for three rigging angles (Fig. 7)",
             out / "fig07_rigging.png")
     figure_turns_3d(trajs, out / "fig08_turns_3d.png")
