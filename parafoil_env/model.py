@@ -18,6 +18,7 @@ N_STATE = 18
 DELTA_A_MAX = 0.24
 # the batched RK4 step runs on all cores from this many states up
 _PARALLEL_FROM = 32
+_STILL_AIR = np.zeros((1, 3))
 
 
 def _as_rows(array, width, name):
@@ -90,6 +91,8 @@ class ParafoilModel:
         Controls are held over the step unless `stage_controls` (N, 3, 2) gives
         them at t, t + dt/2 and t + dt (a time schedule sampled at RK4 stages).
         """
+        if stage_controls is None and wind is None and np.ndim(state) == 1 and np.ndim(controls) == 1:
+            return self._step_one(state, controls, dt)
         x, u, w, single = self._batch(state, controls, wind)
         if stage_controls is None:
             stages = np.repeat(u[:, None, :], 3, axis=1)
@@ -97,6 +100,24 @@ class ParafoilModel:
             stages = np.array(np.broadcast_to(stage_controls, (x.shape[0], 3, 2)), dtype=np.float64)
             check_controls(stages.reshape(-1, 2))
         return self._rk4(x, stages, w, dt, single)
+
+    def _step_one(self, state, controls, dt):
+        """`step` for one state in still air, validated with scalar checks."""
+        x = np.array(state, dtype=np.float64).reshape(1, -1)
+        if x.shape[1] != N_STATE or len(controls) != 2:
+            _as_rows(state, N_STATE, "state")
+            check_controls(controls)
+        ds, da = float(controls[0]), float(controls[1])
+        if not (math.isfinite(ds) and math.isfinite(da)):
+            raise ValueError(f"controls (delta_s, delta_a) must be finite, got {(ds, da)}")
+        if not (0.0 <= ds <= 1.0 and abs(da) <= DELTA_A_MAX):
+            check_controls((ds, da))
+        if not np.isfinite(x).all():
+            raise ValueError("state must be finite, got non-finite values")
+        stages = np.empty((1, 3, 2))
+        stages[0, :, 0] = ds
+        stages[0, :, 1] = da
+        return self._rk4(x, stages, _STILL_AIR, dt, single=True)
 
     def _rk4(self, x, stages, w, dt, single=False):
         """RK4 on validated rows (used by `step` and the environments)."""

@@ -1,0 +1,64 @@
+"""Speed of one 50 Hz RK4 step of the 9-DOF model, single state and batches.
+
+    python benchmarks/step_speed.py [--repeats 7]
+
+Prints microseconds per step and state-steps per second for the public
+`ParafoilModel.step` (validation included) and, for one state, also the bare
+compiled kernel that the environments call. Best of `--repeats` timings.
+"""
+
+import argparse
+import os
+import platform
+import time
+
+import numpy as np
+
+from parafoil_env import ParafoilModel, find_trim
+from parafoil_env import dynamics as dyn
+
+
+def best_time(fn, calls, repeats):
+    fn()
+    best = np.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for _ in range(calls):
+            fn()
+        best = min(best, (time.perf_counter() - t0) / calls)
+    return best
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--repeats", type=int, default=7)
+    args = parser.parse_args()
+    model = ParafoilModel()
+    glide = find_trim(model, 0.0)[0]
+    rng = np.random.default_rng(0)
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, {platform.python_implementation()} "
+          f"{platform.python_version()}, numpy {np.__version__}")
+    print("| path | states | us per step | state-steps per s |")
+    print("|---|---:|---:|---:|")
+
+    x1 = glide.state[None, :].copy()
+    stages = np.zeros((1, 3, 2))
+    wind = np.zeros((1, 3))
+    out, fc = np.empty_like(x1), np.empty((1, 3))
+
+    def kernel():
+        dyn.rk4_batch(x1, stages, wind, 0.02, model._P, model._knots, model._coef, model._levels, out, fc)
+
+    for label, fn, n in (("compiled kernel (rk4_batch)", kernel, 1),
+                         ("ParafoilModel.step", lambda: model.step(glide.state, (0.0, 0.1)), 1)):
+        t = best_time(fn, 20000, args.repeats)
+        print(f"| {label} | {n} | {t * 1e6:.2f} | {n / t:,.0f} |")
+    for n in (64, 1024, 4096):
+        states = glide.state + 1e-3 * rng.standard_normal((n, 18))
+        controls = np.column_stack([rng.uniform(0, 1, n), rng.uniform(-0.24, 0.24, n)])
+        t = best_time(lambda s=states, c=controls: model.step(s, c), max(5, 200000 // n), args.repeats)
+        print(f"| ParafoilModel.step | {n} | {t * 1e6:.1f} | {n / t:,.0f} |")
+
+
+if __name__ == "__main__":
+    main()
