@@ -29,7 +29,8 @@ MPF = 37       # mp + MF diag (3)
 JP = 40        # canopy rigid + apparent + included inertia diag (3)
 LB = 43        # -I/mb + [Rcb x] Ib^-1 [Rcb x]      (9), see solve_eq4
 LP = 52        # (mp I + MF)^-1 - [Rcp x] Jp^-1 [Rcp x]   (9)
-N_PACKED = 61
+LIFT_SCALE, DRAG_SCALE = 61, 62   # multipliers of the tables' CL and CD (domain randomisation)
+N_PACKED = 63
 
 RAD2DEG = 180.0 / math.pi
 
@@ -54,6 +55,7 @@ def pack(p):
                                        p.line_drag_coefficient)
     out[CYB:CMQ + 1] = (p.CY_beta, p.CY_r, p.Cl_beta, p.Cl_p, p.Cl_r, p.Cn_beta, p.Cn_p, p.Cn_r,
                         p.CL_da, p.CD_da, p.CY_da, p.Cm_da, p.Cl_da, p.Cn_da, p.Cm_q)
+    out[LIFT_SCALE], out[DRAG_SCALE] = p.lift_scale, p.drag_scale
     out[AERO] = 1.0 if p.aerodynamics else 0.0
     out[MUNK] = 1.0 if p.munk_moment else 0.0
     out[IB:IB + 3] = ib
@@ -141,8 +143,8 @@ def canopy_coefficients(x, vp, ds, da, P, knots, coef, levels):
     qh = x[13] * P[CHORD] * half_v
     rh = x[14] * P[SPAN] * half_v
     ada = abs(da)
-    return (cl0 + P[CL_DA] * ada,
-            cd0 + P[CD_DA] * ada,
+    return (P[LIFT_SCALE] * cl0 + P[CL_DA] * ada,
+            P[DRAG_SCALE] * cd0 + P[CD_DA] * ada,
             P[CYB] * beta_deg + P[CYR] * rh + P[CY_DA] * da,
             P[CLB] * beta_deg + P[CLP] * ph + P[CLR] * rh + P[CLL_DA] * da,
             cm0 + P[CMQ] * qh + P[CM_DA] * ada,
@@ -230,6 +232,12 @@ def solve_eq4(tb, tp, b1, b2, b3, b4, P):
 
 
 @_inline
+def row(P, i):
+    """Parameter row of state i: shared (one row) or per state."""
+    return i if P.shape[0] > 1 else 0
+
+
+@_inline
 def derivative(x, ds, da, w, P, knots, coef, levels, out):
     """Write d(state)/dt into `out` (Eqs. 1-4); return the joint force Fc."""
     tb, tp, b1, b2, b3, b4, trig = eq4_rhs(x, ds, da, w, P, knots, coef, levels)
@@ -245,8 +253,9 @@ def derivative(x, ds, da, w, P, knots, coef, levels, out):
 
 @_jit
 def derivative_batch(X, U, W, P, knots, coef, levels, XDOT, FC):
+    """Derivatives of every row; P holds one parameter row or one per state."""
     for i in range(X.shape[0]):
-        FC[i, 0], FC[i, 1], FC[i, 2] = derivative(X[i], U[i, 0], U[i, 1], W[i], P, knots, coef,
+        FC[i, 0], FC[i, 1], FC[i, 2] = derivative(X[i], U[i, 0], U[i, 1], W[i], P[row(P, i)], knots, coef,
                                                   levels, XDOT[i])
 
 
@@ -277,13 +286,14 @@ def rk4_rows(X, U, W, dt, P, knots, coef, levels, OUT, FC, start, stop):
     k = np.empty((4, X.shape[1]))
     xs = np.empty(X.shape[1])
     for i in range(start, stop):
-        FC[i, 0], FC[i, 1], FC[i, 2] = rk4_one(X[i], U[i], W[i], dt, P, knots, coef, levels,
+        FC[i, 0], FC[i, 1], FC[i, 2] = rk4_one(X[i], U[i], W[i], dt, P[row(P, i)], knots, coef, levels,
                                                k, xs, OUT[i])
 
 
 @_jit
 def rk4_batch(X, U, W, dt, P, knots, coef, levels, OUT, FC):
-    """RK4 step of every row of X (N, 18); U (N, 3, 2) stage controls, W (N, 3) wind."""
+    """RK4 step of every row of X (N, 18); U (N, 3, 2) stage controls, W (N, 3) wind,
+    P (1, N_PACKED) shared or (N, N_PACKED) per-row parameters."""
     rk4_rows(X, U, W, dt, P, knots, coef, levels, OUT, FC, 0, X.shape[0])
 
 
@@ -309,7 +319,7 @@ def outputs_batch(X, W, P, OUT):
     """
     for i in range(X.shape[0]):
         x = X[i]
-        tb, tp, _, _, vb, vp, _ = body_velocities(x, W[i], P)
+        tb, tp, _, _, vb, vp, _ = body_velocities(x, W[i], P[row(P, i)])
         vpn = math.sqrt(v3.dot(vp, vp))
         vbn = math.sqrt(v3.dot(vb, vb))
         alpha = math.atan2(vp[2], vp[0])
@@ -318,8 +328,9 @@ def outputs_batch(X, W, P, OUT):
         sin_fpa = (math.cos(alpha) * math.cos(beta) * math.sin(theta)
                    - math.sin(beta) * math.sin(phi) * math.cos(theta)
                    - math.sin(alpha) * math.cos(beta) * math.cos(phi) * math.cos(theta))
-        rb = v3.mtv(tb, (0.0, 0.0, P[RB]))
-        rp = v3.mtv(tp, (P[RCPX], 0.0, P[RCPZ]))
+        p = P[row(P, i)]
+        rb = v3.mtv(tb, (0.0, 0.0, p[RB]))
+        rp = v3.mtv(tp, (p[RCPX], 0.0, p[RCPZ]))
         OUT[i, 0] = alpha
         OUT[i, 1] = beta
         OUT[i, 2] = -math.asin(min(1.0, max(-1.0, sin_fpa)))

@@ -56,6 +56,7 @@ class ParafoilModel:
     def __init__(self, params: ParafoilParams | None = None):
         self.params = ParafoilParams.paper() if params is None else params
         self._P = dyn.pack(self.params)
+        self._P_rows = self._P[None, :]
         self._knots, self._coef, self._levels = tables.build(self.params)
         self._threads = max(1, min(os.cpu_count() or 1, 64))
 
@@ -82,7 +83,7 @@ class ParafoilModel:
         x, u, w, single = self._batch(state, controls, wind)
         xdot = np.empty_like(x)
         fc = np.empty((x.shape[0], 3))
-        dyn.derivative_batch(x, u, w, self._P, self._knots, self._coef, self._levels, xdot, fc)
+        dyn.derivative_batch(x, u, w, self._P_rows, self._knots, self._coef, self._levels, xdot, fc)
         return (xdot[0], fc[0]) if single else (xdot, fc)
 
     def step(self, state, controls, dt=0.02, wind=None, stage_controls=None):
@@ -125,7 +126,7 @@ class ParafoilModel:
             raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
         out = np.empty_like(x)
         fc = np.empty((x.shape[0], 3))
-        args = (x, stages, w, float(dt), self._P, self._knots, self._coef, self._levels, out, fc)
+        args = (x, stages, w, float(dt), self._P_rows, self._knots, self._coef, self._levels, out, fc)
         if x.shape[0] >= _PARALLEL_FROM and self._threads > 1:
             dyn.rk4_batch_parallel(*args, 4 * self._threads)
         else:
@@ -189,7 +190,7 @@ class ParafoilModel:
         of payload (x_b, y_b, z_b) and canopy (x_p, y_p, z_p). Arrays per row."""
         x, u, w, single = self._batch(state, controls, wind)
         out = np.empty((x.shape[0], len(dyn.OUTPUT_NAMES)))
-        dyn.outputs_batch(x, w, self._P, out)
+        dyn.outputs_batch(x, w, self._P_rows, out)
         _, fc = self.derivatives(x, u, w)
         named = {name: out[:, i] for i, name in enumerate(dyn.OUTPUT_NAMES)}
         named["height"] = -x[:, 2]
@@ -208,7 +209,7 @@ class ParafoilModel:
         x, single = _as_rows(state, N_STATE, "state")
         P = self._P
         out = np.empty((x.shape[0], len(dyn.OUTPUT_NAMES)))
-        dyn.outputs_batch(x, np.zeros((x.shape[0], 3)), P, out)
+        dyn.outputs_batch(x, np.zeros((x.shape[0], 3)), self._P_rows, out)
         energy = np.empty(x.shape[0])
         for i, row in enumerate(x):
             vb, vp = dyn.body_velocities(row, np.zeros(3), P)[4:6]

@@ -17,7 +17,7 @@ import numpy as np
 
 _POSITIVE = (
     "rho", "g", "chord", "span", "thickness", "canopy_area", "payload_area",
-    "payload_offset", "cg_to_ac", "payload_mass", "canopy_mass",
+    "payload_offset", "cg_to_ac", "payload_mass", "canopy_mass", "lift_scale", "drag_scale",
 )
 _NON_NEGATIVE = ("included_air_mass", "payload_drag_coefficient", "line_drag_coefficient")
 _POSITIVE_TRIPLES = ("payload_inertia", "canopy_inertia", "apparent_inertia")
@@ -53,7 +53,8 @@ class ParafoilParams:
 
     Field names follow the paper's symbols where it has one: `rigging_rad` is mu,
     `line_length` is Rp (negative: the canopy lies above C), `payload_offset` is Rb.
-    The canopy's effective mass and inertia in Eq. 4 are `canopy_mass` +
+    `lift_scale` and `drag_scale` multiply the tables' CL and CD (1 for the paper;
+    domain randomisation varies them). The canopy's effective mass and inertia in Eq. 4 are `canopy_mass` +
     `apparent_mass` + `included_air_mass` and `canopy_inertia` + `apparent_inertia`
     + `included_air_inertia` (Sec. II-A).
     """
@@ -101,6 +102,8 @@ class ParafoilParams:
     CL_table: tuple[tuple[float, ...], ...]
     CD_table: tuple[tuple[float, ...], ...]
     Cm_table: tuple[tuple[float, ...], ...]
+    lift_scale: float = 1.0
+    drag_scale: float = 1.0
     aerodynamics: bool = True
     munk_moment: bool = False
 
