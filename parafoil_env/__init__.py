@@ -8,3 +8,5 @@ from parafoil_env.trim import Trim, find_trim
 __all__ = ["ParafoilModel", "ParafoilParams", "STATE_NAMES", "STATE_INDEX", "Schedule",
            "Trajectory", "simulate", "Trim", "find_trim"]
 __version__ = "0.1.0"
+
+from parafoil_env import envs as _envs  # noqa: E402,F401  (registers the Gymnasium ids)

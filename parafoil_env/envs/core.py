@@ -1,0 +1,180 @@
+"""Batched simulation state shared by the scalar and the vector environments.
+
+`Simulator` holds N parafoil states, their brake actuators, wind and
+turbulence, and advances them all with one compiled call (`advance`): the
+action is held for `frame_skip` 50 Hz frames; each frame rate-limits the
+brakes, steps the Dryden filters and takes one RK4 step of the 9-DOF model.
+A scalar environment is a Simulator with N = 1, so both run the same code.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+from numba import njit
+
+from parafoil_env import dynamics as dyn
+from parafoil_env import tables
+from parafoil_env.model import DELTA_A_MAX, ParafoilModel
+from parafoil_env.params import ParafoilParams
+from parafoil_env.trim import _polish, find_trim
+from parafoil_env.wind import N_TURB, dryden_step
+
+DT = 0.02                      # one 50 Hz frame
+RANDOMIZABLE = ("payload_mass", "rigging_deg", "lift_scale", "drag_scale")
+
+
+@lru_cache(maxsize=32)
+def glide_trim(params: ParafoilParams) -> np.ndarray:
+    """The zero-brake steady glide of `params` (pre-stall branch), heading north, at h = 0."""
+    model = ParafoilModel(params)
+    trims = find_trim(model, 0.0)
+    stable = [t for t in trims if t.stable] or trims
+    if not stable:
+        raise ValueError(f"no steady zero-brake glide for {params!r}")
+    x = stable[0].state.copy()
+    x[2] = 0.0
+    return x
+
+
+def trim_near(params, guess):
+    """Newton from a nearby trim (domain randomisation: cheap per reset)."""
+    model = ParafoilModel(params)
+    x = _polish(model, guess, (0.0, 0.0))
+    f, _ = model.derivatives(x, (0.0, 0.0))
+    if np.abs(f[3:]).max() > 1e-8:
+        x = glide_trim(params)
+    return x
+
+
+def rotate_heading(x, psi):
+    """Turn a glide state to heading psi (both bodies' yaw and the velocity)."""
+    y = x.copy()
+    c, s = math.cos(psi), math.sin(psi)
+    y[5] += psi
+    y[8] += psi
+    y[15], y[16] = c * x[15] - s * x[16], s * x[15] + c * x[16]
+    return y
+
+
+@njit(cache=True, error_model="numpy")
+def advance(X, B, CMD, W, TS, NOISE, W20, rates, frames, P, knots, coef, levels, FC):
+    """Hold the brake commands CMD (N, 2) for `frames` frames of DT seconds.
+
+    Per frame: brakes B move toward CMD at `rates` (per second; <= 0: no limit),
+    turbulence TS (N, 5) is stepped with NOISE (N, frames, 3), the state X takes
+    one RK4 step in the wind W + turbulence. A row stops once non-finite.
+    FC receives the joint force at the last frame.
+    """
+    k = np.empty((4, 18))
+    xs = np.empty(18)
+    nxt = np.empty(18)
+    u = np.empty((3, 2))
+    wind = np.empty(3)
+    for i in range(X.shape[0]):
+        p = P[dyn.row(P, i)]
+        for f in range(frames):
+            for j in range(2):
+                d = CMD[i, j] - B[i, j]
+                if rates[j] > 0.0:
+                    lim = rates[j] * DT
+                    d = min(max(d, -lim), lim)
+                B[i, j] += d
+                for s in range(3):
+                    u[s, j] = B[i, j]
+            airspeed = math.sqrt((X[i, 15] - W[i, 0]) ** 2 + (X[i, 16] - W[i, 1]) ** 2
+                                 + (X[i, 17] - W[i, 2]) ** 2)
+            tu, tv, tw = dryden_step(TS[i], NOISE[i, f], airspeed, -X[i, 2], W20[i], DT)
+            c, s_ = math.cos(X[i, 8]), math.sin(X[i, 8])
+            wind[0] = W[i, 0] + c * tu - s_ * tv
+            wind[1] = W[i, 1] + s_ * tu + c * tv
+            wind[2] = W[i, 2] + tw
+            FC[i, 0], FC[i, 1], FC[i, 2] = dyn.rk4_one(X[i], u, wind, DT, p, knots, coef, levels, k, xs, nxt)
+            finite = True
+            for j in range(18):
+                X[i, j] = nxt[j]
+                finite = finite and math.isfinite(nxt[j])
+            if not finite:
+                break
+
+
+class Simulator:
+    """N parafoils with actuators and wind; parameters shared or per row."""
+
+    def __init__(self, n, params=None, frame_skip=1, brake_rate=1.0, turbulence_w20=0.0):
+        if not (isinstance(frame_skip, (int, np.integer)) and frame_skip >= 1):
+            raise ValueError(f"frame_skip must be a positive integer, got {frame_skip!r}")
+        if brake_rate is not None and not (math.isfinite(brake_rate) and brake_rate > 0):
+            raise ValueError(f"brake_rate must be a positive number per second or None, got {brake_rate!r}")
+        if not (math.isfinite(turbulence_w20) and turbulence_w20 >= 0):
+            raise ValueError(f"turbulence_w20 must be a non-negative wind speed in m/s, got {turbulence_w20!r}")
+        self.n = n
+        self.params = ParafoilParams.paper() if params is None else params
+        self.frame_skip = int(frame_skip)
+        # full travel in 1 / brake_rate seconds: delta_s 0 -> 1, delta_a 0 -> 0.24
+        self.rates = np.array([-1.0, -1.0]) if brake_rate is None else np.array([1.0, DELTA_A_MAX]) * brake_rate
+        self.turbulence_w20 = float(turbulence_w20)
+        self.knots, self.coef, self.levels = tables.build(self.params)
+        self.P = np.repeat(dyn.pack(self.params)[None, :], n, axis=0)
+        self.row_params = [self.params] * n
+        self.X = np.zeros((n, 18))
+        self.B = np.zeros((n, 2))
+        self.W = np.zeros((n, 3))
+        self.TS = np.zeros((n, N_TURB))
+        self.W20 = np.full(n, self.turbulence_w20)
+        self.FC = np.zeros((n, 3))
+        self.t = np.zeros(n)
+        self._no_noise = np.zeros((n, self.frame_skip, 3))
+
+    def set_row_params(self, i, params):
+        self.P[i] = dyn.pack(params)
+        self.row_params[i] = params
+
+    def advance(self, commands, rngs=None):
+        """Hold brake commands (N, 2) = (delta_s, delta_a) for frame_skip frames."""
+        if self.turbulence_w20 > 0.0:
+            noise = np.stack([rng.standard_normal((self.frame_skip, 3)) for rng in rngs])
+        else:
+            noise = self._no_noise
+        advance(self.X, self.B, commands, self.W, self.TS, noise, self.W20, self.rates, self.frame_skip,
+                self.P, self.knots, self.coef, self.levels, self.FC)
+        self.t += self.frame_skip * DT
+
+    def reset_row(self, i, rng, height, heading, position=(0.0, 0.0), wind=(0.0, 0.0, 0.0),
+                  randomization=None):
+        """Zero-brake trimmed glide at `height`, `heading` (rad), `position` (north, east)."""
+        params = self.params
+        if randomization:
+            draws = {k: rng.uniform(*randomization[k]) for k in RANDOMIZABLE if k in randomization}
+            rig = draws.pop("rigging_deg", None)
+            params = params.replace(**draws, **({} if rig is None else {"rigging_rad": math.radians(rig)}))
+            x = trim_near(params, glide_trim(self.params))
+        else:
+            x = glide_trim(params)
+        if params is not self.row_params[i]:
+            self.set_row_params(i, params)
+        x = rotate_heading(x, heading)
+        x[0], x[1], x[2] = position[0], position[1], -height
+        x[15:18] += wind                      # the trim is air-relative; ground velocity adds the wind
+        self.X[i] = x
+        self.W[i] = wind
+        self.B[i] = 0.0
+        self.TS[i] = 0.0
+        self.t[i] = 0.0
+
+
+def validate_randomization(randomization):
+    """Domain-randomisation ranges: {name: (low, high)} with names in RANDOMIZABLE."""
+    if randomization is None:
+        return None
+    out = {}
+    for key, rng in dict(randomization).items():
+        if key not in RANDOMIZABLE:
+            raise ValueError(f"unknown domain randomisation {key!r}; choose from {RANDOMIZABLE}")
+        lo, hi = (float(v) for v in rng)
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+            raise ValueError(f"domain randomisation {key!r} needs a finite range low <= high, got {rng!r}")
+        out[key] = (lo, hi)
+    return out

@@ -1,0 +1,214 @@
+"""The Gymnasium environments: API conformance, determinism, vectorisation, robustness."""
+
+import math
+import pickle
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import parafoil_env  # noqa: F401  (registers the ids)
+from parafoil_env.envs import ENV_IDS
+from parafoil_env.envs.core import Simulator
+from parafoil_env.wind import dryden_scales, dryden_step
+
+IDS = list(ENV_IDS.values())
+
+
+def rollout(env, actions, seed):
+    obs, _ = env.reset(seed=seed)
+    out = [obs]
+    rewards = []
+    for a in actions:
+        obs, r, term, trunc, _ = env.step(a)
+        out.append(obs)
+        rewards.append(r)
+        if term or trunc:
+            break
+    return np.array(out), np.array(rewards)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_checkers_pass_without_warnings(env_id):
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(gym.make(env_id).unwrapped)
+        sb3_check_env(gym.make(env_id).unwrapped, warn=True)
+        gym.make(f"parafoil_env:{env_id}").reset(seed=0)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_same_seed_same_rollout_other_seed_differs(env_id):
+    actions = np.random.default_rng(0).uniform(-1, 1, (300, 2)).astype(np.float32)
+    a_obs, a_rew = rollout(gym.make(env_id), actions, seed=7)
+    b_obs, b_rew = rollout(gym.make(env_id), actions, seed=7)
+    c_obs, _ = rollout(gym.make(env_id), actions, seed=8)
+    assert np.array_equal(a_obs, b_obs) and np.array_equal(a_rew, b_rew)
+    assert not np.array_equal(a_obs[: len(c_obs)], c_obs[: len(a_obs)])
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_vector_env_equals_scalar_envs_through_autoreset(env_id):
+    n, steps = 3, 260
+    kw = {"max_episode_seconds": 2.0, "turbulence_w20": 4.0}
+    vec = gym.make_vec(env_id, num_envs=n, **kw)
+    assert type(vec).__name__ == "ParafoilVectorEnv"
+    scalars = [gym.make(env_id, **kw) for _ in range(n)]
+    actions = np.random.default_rng(1).uniform(-1, 1, (steps, n, 2)).astype(np.float32)
+    v_obs, _ = vec.reset(seed=20)
+    s_obs = [env.reset(seed=20 + i)[0] for i, env in enumerate(scalars)]
+    assert np.array_equal(v_obs, np.array(s_obs))
+    resets = 0
+    for k in range(steps):
+        v_obs, v_rew, v_term, v_trunc, info = vec.step(actions[k])
+        for i, env in enumerate(scalars):
+            obs, rew, term, trunc, _ = env.step(actions[k, i])
+            assert rew == v_rew[i] and term == v_term[i] and trunc == v_trunc[i]
+            if term or trunc:
+                assert np.array_equal(info["final_obs"][i], obs)
+                obs, _ = env.reset()
+                resets += 1
+            assert np.array_equal(v_obs[i], obs)
+    assert resets >= n                     # 2 s episodes: several autoresets
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_long_random_rollouts_stay_finite(env_id):
+    """About 100,000 random-action steps per task, with turbulence and randomised parameters."""
+    vec = gym.make_vec(env_id, num_envs=64, turbulence_w20=6.0, wind_speed=(0.0, 5.0),
+                       domain_randomization={"payload_mass": (110, 160), "rigging_deg": (8, 10),
+                                             "lift_scale": (0.9, 1.1), "drag_scale": (0.9, 1.1)})
+    rng = np.random.default_rng(2)
+    vec.reset(seed=3)
+    for _ in range(1600):
+        obs, rew, term, trunc, _ = vec.step(rng.uniform(-1.2, 1.2, (64, 2)))
+        assert np.isfinite(obs).all() and np.isfinite(rew).all()
+        assert vec.single_observation_space.contains(obs[0])
+
+
+def test_bad_input_raises():
+    env = gym.make("Parafoil9DOF-Heading-v0")
+    env.reset(seed=0)
+    for bad in ([np.nan, 0.0], [0.0, np.inf]):
+        with pytest.raises(ValueError, match="finite"):
+            env.step(np.array(bad, dtype=np.float32))
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(3, dtype=np.float32))
+    for kwargs, error in (({"frame_skip": 0}, ValueError), ({"reward_weights": {"nope": 1}}, ValueError),
+                          ({"domain_randomization": {"span": (1, 2)}}, ValueError),
+                          ({"wind_speed": (3, 1)}, ValueError), ({"bogus": 1}, TypeError),
+                          ({"command_interval": (30, 15)}, ValueError), ({"brake_rate": -1}, ValueError)):
+        with pytest.raises(error):
+            gym.make("Parafoil9DOF-Heading-v0", **kwargs)
+
+
+def test_out_of_box_actions_are_clipped_and_brakes_rate_limited():
+    env = gym.make("Parafoil9DOF-Heading-v0").unwrapped
+    env.reset(seed=0)
+    for k in range(1, 4):
+        _, _, _, _, info = env.step(np.array([5.0, -5.0], dtype=np.float32))
+        assert info["brakes"] == pytest.approx([0.02 * k, -0.24 * 0.02 * k])
+    free = gym.make("Parafoil9DOF-Heading-v0", brake_rate=None).unwrapped
+    free.reset(seed=0)
+    assert free.step(np.array([1.0, 1.0], dtype=np.float32))[4]["brakes"] == pytest.approx([1.0, 0.24])
+
+
+def test_reward_terms_sum_to_the_reward():
+    env = gym.make("Parafoil9DOF-LandingZone-v0")
+    env.reset(seed=0)
+    for _ in range(50):
+        _, r, _, _, info = env.step(env.action_space.sample())
+        assert r == pytest.approx(sum(v for k, v in info.items() if k.startswith("reward_")))
+
+
+def test_steady_wind_carries_the_glide():
+    """Zero action in a steady wind: same air-relative motion, ground track shifted by wind x time."""
+    sims = []
+    for wind in ((0.0, 0.0, 0.0), (3.0, -2.0, 0.0)):
+        sim = Simulator(1)
+        sim.reset_row(0, np.random.default_rng(0), 500.0, 0.3, wind=wind)
+        for _ in range(500):
+            sim.advance(np.zeros((1, 2)))
+        sims.append(sim)
+    shift = sims[1].X[0, :2] - sims[0].X[0, :2]
+    assert shift == pytest.approx([30.0, -20.0], abs=1e-6)
+    assert np.allclose(sims[1].X[0, 3:15], sims[0].X[0, 3:15], atol=1e-9)
+
+
+def test_dryden_turbulence_has_the_handbook_intensity():
+    w20, height, speed, dt = 6.0, 150.0, 10.0, 0.02
+    sigma_u, sigma_w, l_u, l_w = dryden_scales(height, w20)
+    assert sigma_w == pytest.approx(0.6) and l_w == pytest.approx(150.0)
+    state = np.zeros(5)
+    noise = np.random.default_rng(4).standard_normal((400_000, 3))
+    samples = np.array([dryden_step(state, n, speed, height, w20, dt) for n in noise])[20_000:]
+    assert samples.std(axis=0) == pytest.approx([sigma_u, sigma_u, sigma_w], rel=0.12)
+
+
+def test_pickle_round_trip_continues_identically():
+    env = gym.make("Parafoil9DOF-HeightLoss-v0")
+    env.reset(seed=5)
+    for _ in range(10):
+        env.step(np.array([0.0, 0.5], dtype=np.float32))
+    clone = pickle.loads(pickle.dumps(env))
+    a = np.array([0.2, -0.3], dtype=np.float32)
+    assert np.array_equal(env.step(a)[0], clone.step(a)[0])
+
+
+def test_async_vector_env_runs():
+    vec = gym.vector.AsyncVectorEnv([lambda: gym.make("Parafoil9DOF-Heading-v0")] * 2)
+    obs, _ = vec.reset(seed=0)
+    obs, *_ = vec.step(np.zeros((2, 2), dtype=np.float32))
+    vec.close()
+    assert obs.shape == (2, 15) and np.isfinite(obs).all()
+
+
+def test_sb3_vec_env_adapter():
+    from stable_baselines3.common.vec_env import VecEnv
+
+    from parafoil_env.envs.sb3 import ParafoilSB3VecEnv
+
+    venv = ParafoilSB3VecEnv("Parafoil9DOF-HeightLoss-v0", num_envs=4, max_episode_seconds=1.0)
+    assert isinstance(venv, VecEnv)
+    venv.seed(11)
+    first = venv.reset()
+    scalar = gym.make("Parafoil9DOF-HeightLoss-v0", max_episode_seconds=1.0)
+    assert np.array_equal(first[2], scalar.reset(seed=13)[0])
+    for _ in range(50):
+        obs, rew, done, infos = venv.step(np.zeros((4, 2)))
+    assert done.all() and all(info["TimeLimit.truncated"] for info in infos)
+    assert all("terminal_observation" in info for info in infos)
+
+
+def test_rgb_render_and_video(tmp_path):
+    env = gym.make("Parafoil9DOF-LandingZone-v0", render_mode="rgb_array", max_episode_seconds=0.2)
+    env.reset(seed=0)
+    env.step(env.action_space.sample())
+    frame = env.render()
+    assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3 and frame.std() > 0
+    pytest.importorskip("moviepy")
+    video = gym.wrappers.RecordVideo(gym.make("Parafoil9DOF-Heading-v0", render_mode="rgb_array",
+                                              max_episode_seconds=0.2), str(tmp_path / "video"), disable_logger=True)
+    video.reset(seed=0)
+    done = False
+    while not done:
+        _, _, term, trunc, _ = video.step(video.action_space.sample())
+        done = term or trunc
+    video.close()
+    assert list((tmp_path / "video").glob("*.mp4"))
+
+
+def test_heading_command_changes_every_15_to_30_s():
+    env = gym.make("Parafoil9DOF-Heading-v0", frame_skip=5).unwrapped
+    env.reset(seed=1)
+    commands = []
+    for _ in range(1500):          # 150 s
+        commands.append(env.step(np.zeros(2, dtype=np.float32))[4]["heading_command_deg"])
+    changes = np.flatnonzero(np.abs(np.diff(commands)) > 1e-9)
+    gaps = np.diff(changes) * 0.1
+    assert 4 <= changes.size <= 10 and gaps.min() >= 15.0 - 1e-6 and gaps.max() <= 30.0 + 1e-6
+    assert math.isclose(env.engine.dt, 0.1)
