@@ -32,16 +32,16 @@ def _as_rows(array, width, name):
     return np.ascontiguousarray(rows), single
 
 
-def check_controls(controls):
+def check_controls(controls, delta_a_limit=DELTA_A_MAX):
     """Controls (delta_s, delta_a) as (N, 2) rows; raise ValueError when out of range."""
     rows, single = _as_rows(controls, 2, "controls (delta_s, delta_a)")
     ds, da = rows[:, 0], rows[:, 1]
     if ds.min() < 0.0 or ds.max() > 1.0:
         bad = ds.min() if ds.min() < 0 else ds.max()
         raise ValueError(f"delta_s must lie in [0, 1], got {bad}")
-    if np.abs(da).max() > DELTA_A_MAX:
+    if np.abs(da).max() > delta_a_limit:
         bad = da[np.abs(da).argmax()]
-        raise ValueError(f"delta_a must lie in [-{DELTA_A_MAX}, {DELTA_A_MAX}], got {bad}")
+        raise ValueError(f"delta_a must lie in [-{delta_a_limit}, {delta_a_limit}], got {bad}")
     return rows, single
 
 
@@ -51,9 +51,16 @@ class ParafoilModel:
     State (18,) or (N, 18) in `STATE_NAMES` order (NED, SI, radians); controls
     (delta_s, delta_a) with delta_s in [0, 1] and delta_a in [-0.24, 0.24];
     optional wind: inertial air velocity (3,) or (N, 3).
+
+    `delta_a_limit` (default 0.24, full brake) may be raised to study an ideal
+    actuator (the paper's NDI runs reach 0.4); the aerodynamics stay linear in
+    delta_a beyond full brake, an extrapolation.
     """
 
-    def __init__(self, params: ParafoilParams | None = None):
+    def __init__(self, params: ParafoilParams | None = None, delta_a_limit: float = DELTA_A_MAX):
+        if not delta_a_limit > 0:
+            raise ValueError(f"delta_a_limit must be positive, got {delta_a_limit!r}")
+        self.delta_a_limit = float(delta_a_limit)
         self.params = ParafoilParams.paper() if params is None else params
         self._P = dyn.pack(self.params)
         self._P_rows = self._P[None, :]
@@ -66,7 +73,7 @@ class ParafoilModel:
     def _batch(self, state, controls, wind):
         """Validated, writable C-contiguous (N, 18), (N, 2), (N, 3) rows."""
         x, single = _as_rows(state, N_STATE, "state")
-        u, _ = check_controls(controls)
+        u, _ = check_controls(controls, self.delta_a_limit)
         w = np.zeros((1, 3)) if wind is None else _as_rows(wind, 3, "wind")[0]
         n = max(x.shape[0], u.shape[0], w.shape[0])
         rows = [r if r.shape[0] == n else np.repeat(r, n, axis=0) if r.shape[0] == 1 else None
@@ -99,7 +106,7 @@ class ParafoilModel:
             stages = np.repeat(u[:, None, :], 3, axis=1)
         else:
             stages = np.array(np.broadcast_to(stage_controls, (x.shape[0], 3, 2)), dtype=np.float64)
-            check_controls(stages.reshape(-1, 2))
+            check_controls(stages.reshape(-1, 2), self.delta_a_limit)
         return self._rk4(x, stages, w, dt, single)
 
     def _step_one(self, state, controls, dt):
@@ -107,12 +114,12 @@ class ParafoilModel:
         x = np.array(state, dtype=np.float64).reshape(1, -1)
         if x.shape[1] != N_STATE or len(controls) != 2:
             _as_rows(state, N_STATE, "state")
-            check_controls(controls)
+            check_controls(controls, self.delta_a_limit)
         ds, da = float(controls[0]), float(controls[1])
         if not (math.isfinite(ds) and math.isfinite(da)):
             raise ValueError(f"controls (delta_s, delta_a) must be finite, got {(ds, da)}")
-        if not (0.0 <= ds <= 1.0 and abs(da) <= DELTA_A_MAX):
-            check_controls((ds, da))
+        if not (0.0 <= ds <= 1.0 and abs(da) <= self.delta_a_limit):
+            check_controls((ds, da), self.delta_a_limit)
         if not np.isfinite(x).all():
             raise ValueError("state must be finite, got non-finite values")
         stages = np.empty((1, 3, 2))

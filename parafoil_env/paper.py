@@ -304,6 +304,129 @@ def figures(trajs, out):
             out / "fig11_delta_a.png")
 
 
+# -- NDI closed loop (Sec. VI, Figs. 13-14) -----------------------------------------------
+
+FIG14_COMMANDS_DEG = ((0.0, 0.0), (20.0, 90.0), (45.0, 180.0), (70.0, 90.0), (95.0, 0.0))
+FIG14_DURATION = 130.0
+
+
+def _heading_command(t):
+    value = 0.0
+    for t0, deg_cmd in FIG14_COMMANDS_DEG:
+        if t >= t0:
+            value = deg_cmd
+    return math.radians(value)
+
+
+def ndi_runs(trajs):
+    """Fig. 13 (inner loop vs open loop) and the Fig. 14 sequence for every NDI variant."""
+    from baselines.ndi import VARIANTS, run_heading
+
+    model = ParafoilModel(delta_a_limit=math.inf)
+    x0 = find_trim(model, 0.0)[0].state
+    r_ss = math.radians(steady_turn(trajs["turn_+0.24"], 80.0)["rp_deg_s"])
+    ramp = Schedule.ramps((TURN_START, 0.0, 0.24))
+    out = {"r_ss": r_ss, "inner": run_heading(model, "paper", x0, None, 100.0,
+                                               r_cmd=lambda t: r_ss * ramp(t)[1] / 0.24)}
+    for name in VARIANTS:
+        out[name] = run_heading(model, name, x0, _heading_command, FIG14_DURATION)
+    return out
+
+
+def ndi_metrics(run):
+    from baselines.ndi import step_metrics
+
+    err = deg(np.angle(np.exp(1j * (run["command"] - run["states"][:, 8]))))
+    settle, overshoot = step_metrics(run["t"], err, [t for t, _ in FIG14_COMMANDS_DEG[1:]])
+    return {"heading_rms_deg": float(np.sqrt(np.mean(err ** 2))), "settling_s": settle, "overshoot_deg": overshoot,
+            "saturation_fraction": float(np.mean(run["saturated"])),
+            "max_delta_a": float(np.abs(run["delta_a"]).max()), "max_demand": float(np.abs(run["demand"]).max()),
+            "final_error_deg": float(err[-1]), "diverged_at_s": run["diverged_at"]}
+
+
+def ndi_validation(ndi):
+    inner = ndi["inner"]
+    late = inner["t"] >= 80.0
+    rows = [_row("inner loop: steady yaw-rate error vs the open-loop 0.24 turn (deg/s)", "Sec. VI-E, Fig. 13", 0.0,
+                 deg(np.mean(inner["states"][late, 14]) - ndi["r_ss"]), 0.5,
+                 note=f"r_cmd = {deg(ndi['r_ss']):.2f} deg/s, ideal actuator")]
+    for name in ("sat040", "sat024", "best"):
+        m = ndi_metrics(ndi[name])
+        rows.append(_row(f"Fig. 14 sequence, {name}: heading error 35 s after the last step (deg)", "Sec. VI-F",
+                         0.0, m["final_error_deg"], 1.0, note=f"settling {', '.join(f'{s:.1f}' for s in m['settling_s'])} s"))
+    return rows
+
+
+def ndi_table(ndi):
+    from baselines.ndi import VARIANTS
+
+    lines = ["| variant | heading RMS (deg) | settling per step (s, 5 deg band) | overshoot per step (deg) | "
+             "saturated fraction | max delta_a | max demand | diverged at (s) |", "|---|---:|---|---|---:|---:|---:|---|"]
+    metrics = {}
+    for name, variant in VARIANTS.items():
+        m = metrics[name] = ndi_metrics(ndi[name])
+        rms = "diverged" if m["diverged_at_s"] else f"{m['heading_rms_deg']:.1f}"
+        lines.append(f"| {variant.name} | {rms} | {', '.join(f'{s:.1f}' for s in m['settling_s'])} | "
+                     f"{', '.join(f'{o:.1f}' for o in m['overshoot_deg'])} | {m['saturation_fraction']:.2f} | "
+                     f"{m['max_delta_a']:.3f} | {m['max_demand']:.2f} | {m['diverged_at_s'] or '-'} |")
+    return "\n".join(lines) + "\n", metrics
+
+
+def figure_ndi(trajs, ndi, out):
+    import matplotlib.pyplot as plt
+
+    open_loop, inner = trajs["turn_+0.24"], ndi["inner"]
+    fig, axes = plt.subplots(3, 2, figsize=(10.4, 7.5))
+    pairs = (("phi_p (deg)", 6), ("theta_p (deg)", 7), ("r_p (deg/s)", 14), ("psi_p (deg)", 8))
+    w = open_loop.t <= 100.0
+    for ax, (label, j) in zip(axes.flat, pairs, strict=False):
+        ol = open_loop.states[w, j]
+        cl = inner["states"][:, j]
+        if j == 8:
+            ol, cl = np.unwrap(ol), np.unwrap(cl)
+        ax.plot(open_loop.t[w], deg(ol), label="open loop, delta_a = 0.24")
+        ax.plot(inner["t"], deg(cl), "--", label="NDI inner loop, r_cmd = r_ss")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[2, 0].plot(open_loop["xc"][w], open_loop["height"][w])
+    axes[2, 0].plot(inner["states"][:, 0], -inner["states"][:, 2], "--")
+    axes[2, 0].set_ylabel("height vs range (m)")
+    axes[2, 1].plot(open_loop.t[w], open_loop["delta_a"][w])
+    axes[2, 1].plot(inner["t"], inner["delta_a"], "--")
+    axes[2, 1].set_ylabel("delta_a")
+    axes[0, 0].legend(fontsize=8)
+    fig.suptitle("Turn response, open loop vs NDI inner loop (analogue of Fig. 13)")
+    fig.tight_layout()
+    fig.savefig(out / "fig13_ndi_inner.png", dpi=90)
+    plt.close(fig)
+
+    from baselines.ndi import VARIANTS
+
+    fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
+    cmd = ndi["sat040"]["command"]
+    axes[0].plot(ndi["sat040"]["t"], deg(np.unwrap(cmd)), "k:", label="command")
+    for name, variant in VARIANTS.items():
+        run = ndi[name]
+        axes[0].plot(run["t"], deg(np.unwrap(run["states"][:, 8])), label=variant.name)
+        axes[1].plot(run["t"], run["delta_a"])
+        axes[2].plot(run["t"], deg(run["states"][:, 14]))
+    axes[0].set_ylabel("psi_p (deg)")
+    axes[1].set_ylabel("delta_a")
+    axes[1].set_ylim(-0.45, 0.45)
+    axes[1].text(0.01, 0.05, "ideal actuator: demand beyond the axis, then divergence", transform=axes[1].transAxes,
+                 fontsize=8)
+    axes[2].set_ylabel("r_p (deg/s)")
+    axes[2].set_ylim(-30, 30)
+    axes[2].set_xlabel("time (s)")
+    axes[0].legend(fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle("Heading tracking with NDI (Fig. 14 sequence), actuator variants")
+    fig.tight_layout()
+    fig.savefig(out / "fig14_ndi_variants.png", dpi=90)
+    plt.close(fig)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", type=Path, default=Path("docs"), help="output folder (default: docs)")
@@ -314,12 +437,18 @@ def main(argv=None):
     matplotlib.use("Agg")
     args.out.mkdir(parents=True, exist_ok=True)
     trajs = runs()
-    rows = validation(trajs)
+    ndi = ndi_runs(trajs)
+    rows = validation(trajs) + ndi_validation(ndi)
+    table, metrics = ndi_table(ndi)
+    (args.out / "ndi_variants.md").write_text(table)
+    (args.out / "ndi_variants.json").write_text(json.dumps(metrics, indent=1))
     (args.out / "validation.md").write_text(table_markdown(rows))
     (args.out / "validation.json").write_text(json.dumps([asdict(r) for r in rows], indent=1))
     if not args.no_figures:
         figures(trajs, args.out)
+        figure_ndi(trajs, ndi, args.out)
     print(table_markdown(rows))
+    print(table)
     print(f"{sum(r.passed for r in rows)} of {len(rows)} rows pass; written to {args.out}/")
 
 

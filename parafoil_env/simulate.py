@@ -92,6 +92,6 @@ def simulate(model, state0, control, duration, dt=0.02, wind=None) -> Trajectory
         if not np.isfinite(x).all():
             raise FloatingPointError(f"state diverged (non-finite) at t = {t + dt:.3f} s")
         states[k + 1] = x
-    controls[n] = control(n * dt, x)
+    controls[n] = control(n * dt, x) if scheduled else controls[n - 1]   # a feedback law is not called again
     return Trajectory(t=np.arange(n + 1) * dt, states=states, controls=controls,
                       outputs=model.outputs(states, controls, wind))

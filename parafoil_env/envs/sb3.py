@@ -21,7 +21,9 @@ _TASK_OF_ID = {env_id: task for task, env_id in ENV_IDS.items()}
 class ParafoilSB3VecEnv(VecEnv):
     """`ParafoilSB3VecEnv("Parafoil9DOF-Heading-v0", num_envs=16, frame_skip=5)`."""
 
-    def __init__(self, env_id, num_envs=8, **kwargs):
+    def __init__(self, env_id, num_envs=8, reset_seed=None, **kwargs):
+        """`reset_seed`: if given, every `reset()` re-seeds sub-environment i with
+        reset_seed + i (a fixed evaluation set); otherwise `seed()` applies once."""
         if env_id not in _TASK_OF_ID:
             raise ValueError(f"unknown parafoil env id {env_id!r}; choose from {tuple(_TASK_OF_ID)}")
         self.env_id = env_id
@@ -30,8 +32,11 @@ class ParafoilSB3VecEnv(VecEnv):
         super().__init__(num_envs, _obs_space(self.engine.task), ACTION_SPACE)
         self._rngs = [gym.utils.seeding.np_random(None)[0] for _ in range(num_envs)]
         self._actions = np.zeros((num_envs, 2))
+        self.reset_seed = reset_seed
 
     def reset(self):
+        if self.reset_seed is not None:
+            self._seeds = [self.reset_seed + i for i in range(self.num_envs)]
         seeds = self._seeds if self._seeds else [None] * self.num_envs
         if any(s is not None for s in seeds):
             self._rngs = [gym.utils.seeding.np_random(s)[0] for s in seeds]

@@ -1,0 +1,1 @@
+"""Reinforcement-learning agents (Stable-Baselines3) for the parafoil environments."""

@@ -1,0 +1,240 @@
+"""Train Stable-Baselines3 PPO or SAC on the parafoil environments (`python train.py`).
+
+A run directory holds: `config.yml` (the resolved hyperparameters and arguments),
+`progress.csv` and the TensorBoard event file (SB3 logs), `evaluations.npz` (EvalCallback),
+`checkpoints/` (periodic and Ctrl-C checkpoints: model, VecNormalize statistics,
+replay buffer, and the environments' state for an exact resume),
+`best_model.zip` + `best_vecnormalize.pkl` and `final_model.zip` + `vecnormalize.pkl`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import pickle
+import random
+import re
+import sys
+import time
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_eval_episodes")
+EVAL_SEED_OFFSET = 10_000
+CHECKPOINT = re.compile(r"rl_model_(\d+)_steps\.zip$")
+
+
+def algorithms():
+    from stable_baselines3 import PPO, SAC
+
+    return {"ppo": PPO, "sac": SAC}
+
+
+def load_hyperparams(algo, env_id, path=None):
+    """The hyperparameter entry of `env_id` in `path` (default agents/hyperparams/<algo>.yml)."""
+    from parafoil_env.envs import ENV_IDS
+
+    if env_id not in ENV_IDS.values():
+        raise ValueError(f"unknown env id {env_id!r}; choose from {sorted(ENV_IDS.values())}")
+    if path is None:
+        text = resources.files("agents").joinpath(f"hyperparams/{algo}.yml").read_text()
+        path = f"agents/hyperparams/{algo}.yml"
+    else:
+        text = Path(path).read_text()
+    try:
+        table = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        raise ValueError(f"malformed hyperparameter file {path}: {err}") from err
+    if not isinstance(table, dict) or env_id not in table or not isinstance(table[env_id], dict):
+        raise ValueError(f"hyperparameter file {path} must map env ids to settings and contain {env_id!r}")
+    entry = dict(table[env_id])
+    for key, kind in (("n_timesteps", (int, float)), ("n_envs", int), ("env_kwargs", dict), ("normalize", dict),
+                      ("eval_freq", int), ("n_eval_episodes", int)):
+        if key in entry and not isinstance(entry[key], kind):
+            raise ValueError(f"{path}: {env_id}.{key} must be {kind}, got {entry[key]!r}")
+    return entry
+
+
+def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None):
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    from parafoil_env.envs.sb3 import ParafoilSB3VecEnv
+
+    venv = ParafoilSB3VecEnv(env_id, num_envs=n_envs, reset_seed=reset_seed, **env_kwargs)
+    venv.seed(seed)
+    return VecMonitor(venv, info_keywords=("is_success",) if "Heading" not in env_id else ())
+
+
+def _paths(directory, steps):
+    d = Path(directory)
+    return {"model": d / f"rl_model_{steps}_steps.zip", "vecnormalize": d / f"rl_model_vecnormalize_{steps}_steps.pkl",
+            "replay": d / f"rl_model_replay_buffer_{steps}_steps.pkl", "state": d / f"rl_model_state_{steps}_steps.pkl"}
+
+
+def save_checkpoint(model, directory):
+    """Model, normalisation, replay buffer and the exact training state (env + RNGs)."""
+    import torch
+
+    paths = _paths(directory, model.num_timesteps)
+    Path(directory).mkdir(parents=True, exist_ok=True)
+    model.save(paths["model"])
+    venv = model.get_env()
+    venv.save(paths["vecnormalize"])
+    if hasattr(model, "replay_buffer") and model.replay_buffer is not None:
+        model.save_replay_buffer(paths["replay"])
+    state = {"raw_env": venv.venv.venv, "monitor": _monitor_state(venv.venv), "last_obs": model._last_obs,
+             "last_original_obs": getattr(model, "_last_original_obs", None),
+             "last_episode_starts": model._last_episode_starts, "torch_rng": torch.get_rng_state(),
+             "numpy_rng": np.random.get_state(), "python_rng": random.getstate()}
+    with open(paths["state"], "wb") as fh:
+        pickle.dump(state, fh)
+    return paths["model"]
+
+
+def _monitor_state(monitor):
+    return {k: getattr(monitor, k).copy() for k in ("episode_returns", "episode_lengths")} | {
+        "episode_count": monitor.episode_count}
+
+
+def _checkpoint_callback(save_freq, directory):
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class Checkpoint(BaseCallback):
+        def _on_step(self):
+            if self.n_calls % save_freq == 0:
+                save_checkpoint(self.model, directory)
+            return True
+
+    return Checkpoint()
+
+
+def _save_best_normalization(path):
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class SaveNormalization(BaseCallback):
+        def _on_step(self):
+            self.model.get_env().save(path)
+            return True
+
+    return SaveNormalization()
+
+
+def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs=None, hyperparams=None,
+          output=None, resume=None, device="cpu", progress_bar=True, verbose=0, checkpoint_freq=None):
+    """Train and return the run directory. Ctrl-C saves a checkpoint and stops cleanly."""
+    import torch
+    from stable_baselines3.common.callbacks import CallbackList, EvalCallback
+    from stable_baselines3.common.logger import configure
+    from stable_baselines3.common.utils import set_random_seed
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    torch.set_num_threads(1)
+    algos = algorithms()
+    if algo not in algos:
+        raise ValueError(f"unknown algorithm {algo!r}; choose from {sorted(algos)}")
+    entry = load_hyperparams(algo, env_id, hyperparams)
+    total = int(timesteps if timesteps is not None else entry.get("n_timesteps", 100_000))
+    n_envs = int(n_envs if n_envs is not None else entry.get("n_envs", 1))
+    env_kwargs = dict(entry.get("env_kwargs", {}))
+    normalize = dict(entry.get("normalize", {}))
+    eval_freq = max(1, int(entry.get("eval_freq", 10_000)) // n_envs)
+    n_eval = int(entry.get("n_eval_episodes", 8))
+    algo_kwargs = {k: v for k, v in entry.items() if k not in RUN_KEYS}
+    policy = algo_kwargs.pop("policy", "MlpPolicy")
+    short = env_id.split("-")[1].lower()
+    run = Path(output or f"runs/{algo}_{short}_seed{seed}")
+    run.mkdir(parents=True, exist_ok=True)
+    (run / "config.yml").write_text(yaml.safe_dump({"algo": algo, "env_id": env_id, "seed": seed, "n_envs": n_envs,
+                                                    "timesteps": total, "hyperparameters": entry}))
+    set_random_seed(seed)
+    venv = make_venv(env_id, n_envs, env_kwargs, seed)
+    eval_venv = make_venv(env_id, min(n_eval, 8), env_kwargs, seed + EVAL_SEED_OFFSET,
+                          reset_seed=seed + EVAL_SEED_OFFSET)
+    cls = algos[algo]
+    if resume:
+        paths = _paths(Path(resume).parent, int(CHECKPOINT.search(str(resume)).group(1)))
+        venv = VecNormalize.load(paths["vecnormalize"], venv)
+        model = cls.load(paths["model"], env=venv, device=device)
+        if paths["replay"].exists() and hasattr(model, "load_replay_buffer"):
+            model.load_replay_buffer(paths["replay"])
+        _restore_state(model, venv, paths["state"])
+    else:
+        venv = VecNormalize(venv, **normalize)
+        try:
+            model = cls(policy, venv, seed=seed, device=device, verbose=verbose, **algo_kwargs)
+        except TypeError as err:
+            raise ValueError(f"bad {algo} hyperparameters for {env_id}: {err}") from err
+    eval_venv = VecNormalize(eval_venv, training=False, norm_reward=False,
+                             **{k: v for k, v in normalize.items() if k not in ("norm_reward", "training")})
+    model.set_logger(configure(str(run), ["csv", "tensorboard"] + (["stdout"] if verbose else [])))
+    checkpoints = run / "checkpoints"
+    callbacks = CallbackList([
+        EvalCallback(eval_venv, n_eval_episodes=n_eval, eval_freq=eval_freq, log_path=str(run),
+                     best_model_save_path=str(run), deterministic=True, verbose=verbose,
+                     callback_on_new_best=_save_best_normalization(run / "best_vecnormalize.pkl")),
+        _checkpoint_callback(max(1, (checkpoint_freq or 5 * eval_freq * n_envs) // n_envs), checkpoints),
+    ])
+    remaining = total - model.num_timesteps
+    started = time.time()
+    try:
+        if remaining > 0:
+            model.learn(remaining, callback=callbacks, progress_bar=progress_bar, reset_num_timesteps=not resume)
+    except KeyboardInterrupt:
+        path = save_checkpoint(model, checkpoints)
+        print(f"\ninterrupted at {model.num_timesteps} steps; checkpoint saved: {path}\n"
+              f"continue with: python train.py --algo {algo} --env {env_id} --resume {path} --output {run}")
+        return run
+    model.save(run / "final_model.zip")
+    model.get_env().save(run / "vecnormalize.pkl")
+    (run / "train_time.txt").write_text(f"{time.time() - started:.1f} s for {remaining} steps\n")
+    return run
+
+
+def _restore_state(model, venv, path):
+    """Put back the environments, RNGs and last observation saved with a checkpoint."""
+    import torch
+
+    if not Path(path).exists():
+        return
+    with open(path, "rb") as fh:
+        state = pickle.load(fh)
+    monitor = venv.venv
+    monitor.venv = state["raw_env"]
+    for key, value in state["monitor"].items():
+        setattr(monitor, key, value)
+    model._last_obs = state["last_obs"]
+    if state["last_original_obs"] is not None:
+        model._last_original_obs = state["last_original_obs"]
+    model._last_episode_starts = state["last_episode_starts"]
+    torch.set_rng_state(state["torch_rng"])
+    np.random.set_state(state["numpy_rng"])
+    random.setstate(state["python_rng"])
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description="Train PPO or SAC on a parafoil environment.")
+    parser.add_argument("--algo", required=True, choices=["ppo", "sac"])
+    parser.add_argument("--env", default="Parafoil9DOF-Heading-v0", help="environment id")
+    parser.add_argument("--timesteps", type=int, help="total environment steps (default: the file's n_timesteps)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--n-envs", type=int, help="parallel environments (default: the file's n_envs)")
+    parser.add_argument("--hyperparams", help="YAML file (default agents/hyperparams/<algo>.yml)")
+    parser.add_argument("--output", help="run directory (default runs/<algo>_<task>_seed<seed>)")
+    parser.add_argument("--resume", help="checkpoint .zip to continue from")
+    parser.add_argument("--device", default="cpu")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--verbose", type=int, default=0)
+    args = parser.parse_args(argv)
+    try:
+        run = train(args.algo, args.env, args.timesteps, args.seed, args.n_envs, args.hyperparams, args.output,
+                    args.resume, args.device, progress_bar=not args.no_progress, verbose=args.verbose)
+    except (ValueError, FileNotFoundError) as err:
+        parser.error(str(err))
+    print(f"run directory: {run}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,150 @@
+"""Analytic baselines as policies with Stable-Baselines3's `predict` interface.
+
+Each policy acts through the environments' action space, so that one evaluation
+loop serves NDI, PPO and SAC. NDI inverts the model, so the policies read the
+physical state, the brakes, the wind and the task's command or target from the
+environment they are bound to (the same values the env's `info` carries:
+`state`, `brakes`, `wind`, `heading_command_deg`) rather than from the scaled
+observation. Bind a policy to a scalar env, a native vector env or the SB3 adapter.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from baselines.ndi import NDIController
+from parafoil_env.model import DELTA_A_MAX, ParafoilModel
+
+
+def _engine(env):
+    for candidate in (env, getattr(env, "unwrapped", None), getattr(env, "venv", None)):
+        if candidate is not None and hasattr(candidate, "engine"):
+            return candidate.engine
+    if hasattr(env, "venv"):
+        return _engine(env.venv)
+    raise TypeError(f"cannot find a parafoil engine in {env!r}")
+
+
+class _EnginePolicy:
+    """Common part: one NDI controller per sub-environment, actions from (delta_s, delta_a)."""
+
+    def __init__(self, env, variant="best"):
+        self.engine = _engine(env)
+        model = ParafoilModel(self.engine.sim.params)
+        self.controllers = [NDIController(model, variant, dt=self.engine.dt) for _ in range(self.engine.n)]
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        """(action, state) like SB3; `observation` only fixes the batch shape."""
+        sim = self.engine.sim
+        actions = np.empty((self.engine.n, 2), dtype=np.float32)
+        for i, ctl in enumerate(self.controllers):
+            ctl.delta_a = sim.B[i, 1]                     # the actuator's real position
+            delta_s, delta_a = self.controls(i, ctl)
+            actions[i] = (2.0 * delta_s - 1.0, delta_a / DELTA_A_MAX)
+        single = np.ndim(observation) == 1
+        return (actions[0] if single else actions), state
+
+    def controls(self, i, ctl):
+        raise NotImplementedError
+
+
+class NDIHeadingPolicy(_EnginePolicy):
+    """The paper's NDI heading law (Sec. VI) on `Parafoil9DOF-Heading-v0`.
+
+    `variant`: a key of `baselines.ndi.VARIANTS` ("paper" assumes an ideal
+    actuator; the environments saturate and rate-limit it anyway)."""
+
+    def controls(self, i, ctl):
+        return 0.0, ctl.command(self.engine.sim.X[i], psi_cmd=self.engine.TASK[i, 0], wind=self.engine.sim.W[i])
+
+
+def orbit_heading(x, centre, radius, gain):
+    """Vector-field circle following (clockwise, right turns): heading command that
+    points at the centre from far away and along the circle on it."""
+    dn, de = x[0] - centre[0], x[1] - centre[1]
+    bearing = math.atan2(de, dn)
+    return bearing + 0.5 * math.pi + math.atan(gain * (math.hypot(dn, de) - radius))
+
+
+class OrbitPolicy(_EnginePolicy):
+    """Height-loss turn on `Parafoil9DOF-HeightLoss-v0`: orbit the zone centre at
+    `radius_m` with the NDI heading loop, symmetric brake `delta_s` as a second lever
+    (steeper descent in the stalled turn)."""
+
+    def __init__(self, env, variant="best", radius_m=30.0, gain=0.05, delta_s=1.0):
+        super().__init__(env, variant)
+        self.radius_m, self.gain, self.delta_s = radius_m, gain, delta_s
+        for ctl in self.controllers:
+            ctl.delta_s = delta_s
+
+    def controls(self, i, ctl):
+        x, task = self.engine.sim.X[i], self.engine.TASK[i]
+        psi = orbit_heading(x, task[:2], self.radius_m, self.gain)
+        return self.delta_s, ctl.command(x, psi_cmd=psi, wind=self.engine.sim.W[i])
+
+
+class LandingPolicy(_EnginePolicy):
+    """Landing-zone approach on `Parafoil9DOF-LandingZone-v0`: a T-approach in the
+    manner of Jann (T. Jann, "Advanced Features for Autonomous Parafoil Guidance,
+    Navigation and Control", AIAA 2005-1642): home on an energy-management point
+    downwind of the target, orbit it while there is excess height, turn onto a
+    final leg into the wind when the height left matches the glide to the target,
+    and flare with full symmetric brake at `flare_height_m` of payload height.
+
+    Wind-aware: it reads the steady wind the environment applies (an ideal wind
+    estimate). Glide performance from the trim: `airspeed_h` (m/s horizontal
+    air speed) and `sink` (m/s); a turn onto the target at `turn_rate` costs
+    height at `turn_sink` (m/s, the stalled turn).
+    """
+
+    HOMING, LOITER, FINAL = range(3)
+
+    def __init__(self, env, variant="best", final_leg_m=150.0, loiter_radius_m=45.0, margin_m=5.0,
+                 flare_height_m=5.0, airspeed_h=10.95, sink=3.83, turn_rate=math.radians(15.0), turn_sink=5.7):
+        super().__init__(env, variant)
+        self.final_leg_m, self.loiter_radius_m, self.margin_m = final_leg_m, loiter_radius_m, margin_m
+        self.flare_height_m, self.airspeed_h, self.sink = flare_height_m, airspeed_h, sink
+        self.turn_rate, self.turn_sink = turn_rate, turn_sink
+        self.phase = [self.HOMING] * self.engine.n
+        self._last_t = np.full(self.engine.n, np.inf)
+
+    def _height_needed(self, x, wind, target):
+        dn, de = target[0] - x[0], target[1] - x[1]
+        dist = math.hypot(dn, de)
+        if dist < 1e-6:
+            return 0.0
+        ground = self.airspeed_h + (wind[0] * dn + wind[1] * de) / dist
+        return dist * self.sink / max(ground, 1.0)
+
+    def controls(self, i, ctl):
+        sim, task = self.engine.sim, self.engine.TASK[i]
+        if sim.t[i] < self._last_t[i]:                    # a new episode
+            self.phase[i] = self.HOMING
+        self._last_t[i] = sim.t[i]
+        x, wind = sim.X[i], sim.W[i]
+        target = task[:2]
+        speed = math.hypot(wind[0], wind[1])
+        down = (wind[0] / speed, wind[1] / speed) if speed > 0.3 else (
+            (x[0] - target[0]) / max(math.hypot(x[0] - target[0], x[1] - target[1]), 1e-6),
+            (x[1] - target[1]) / max(math.hypot(x[0] - target[0], x[1] - target[1]), 1e-6))
+        emp = (target[0] + self.final_leg_m * down[0], target[1] + self.final_leg_m * down[1])
+        height = -x[2]
+        # glide to the target plus the height the turn onto it costs
+        turn = abs(math.remainder(math.atan2(target[1] - x[1], target[0] - x[0]) - x[8], 2 * math.pi))
+        needed = self._height_needed(x, wind, target) + turn / self.turn_rate * self.turn_sink + self.margin_m
+        if self.phase[i] != self.FINAL and height <= needed:
+            self.phase[i] = self.FINAL
+        elif self.phase[i] == self.HOMING and math.hypot(x[0] - emp[0], x[1] - emp[1]) < self.loiter_radius_m:
+            self.phase[i] = self.LOITER
+        if self.phase[i] == self.FINAL:
+            psi = math.atan2(target[1] - x[1], target[0] - x[0])
+        elif self.phase[i] == self.LOITER:
+            psi = orbit_heading(x, emp, self.loiter_radius_m, 0.05)
+        else:
+            psi = math.atan2(emp[1] - x[1], emp[0] - x[0])
+        payload_height = self.engine.METRICS[i, 1]
+        delta_s = 1.0 if payload_height <= self.flare_height_m else 0.0
+        ctl.delta_s = delta_s
+        return delta_s, ctl.command(x, psi_cmd=psi, wind=wind)

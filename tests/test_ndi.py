@@ -1,0 +1,98 @@
+"""NDI heading control (Sec. VI) and the guidance baselines."""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import parafoil_env  # noqa: F401
+from baselines.ndi import VARIANTS, NDIVariant, inversion_terms, run_heading
+from baselines.policies import LandingPolicy, NDIHeadingPolicy, OrbitPolicy
+from parafoil_env import ParafoilModel
+
+
+@pytest.fixture(scope="module")
+def ideal(glide):
+    return ParafoilModel(delta_a_limit=math.inf), glide.state
+
+
+def _crossing_time(t, y, level):
+    k = int(np.argmax(y >= level))
+    return t[k - 1] + (level - y[k - 1]) / (y[k] - y[k - 1]) * (t[k] - t[k - 1])
+
+
+@pytest.mark.parametrize("omega_r", [5.0, 2.0])
+def test_inner_loop_is_first_order_with_time_constant_one_over_omega_r(ideal, omega_r):
+    model, x0 = ideal
+    step = math.radians(2.0)
+    run = run_heading(model, NDIVariant("t", omega_r=omega_r), x0, None, 4.0, r_cmd=lambda t: step)
+    tau = _crossing_time(run["t"], run["states"][:, 14] / step, 1 - math.exp(-1))
+    assert tau == pytest.approx(1.0 / omega_r, rel=0.1)
+    assert run["states"][-1, 14] == pytest.approx(step, rel=0.01)
+
+
+def test_outer_loop_settles_a_small_heading_step_at_one_over_omega_psi(ideal):
+    model, x0 = ideal
+    step = math.radians(3.0)
+    run = run_heading(model, VARIANTS["paper"], x0, lambda t: step, 8.0)
+    assert run["diverged_at"] is None
+    tau = _crossing_time(run["t"], run["states"][:, 8] / step, 1 - math.exp(-1))
+    assert tau == pytest.approx(1.0 / VARIANTS["paper"].omega_psi, rel=0.2)
+    assert abs(run["states"][-1, 8] - step) < math.radians(0.05)
+
+
+def test_the_paper_row_six_is_the_yaw_acceleration(model, glide):
+    """a B0 + a B_da delta_a from Eq. 21 equals the model's dr_p."""
+    x = glide.state.copy()
+    x[12:15] = 0.05, -0.02, 0.1
+    drift, gain_pos, gain_neg = inversion_terms(model, x, 0.0)
+    for da, gain in ((0.1, gain_pos), (-0.1, gain_neg)):
+        assert model.derivatives(x, (0.0, da))[0][14] == pytest.approx(drift + gain * da, rel=1e-9)
+    assert gain_pos > 0 and gain_neg > 0     # right brake, right yaw
+
+
+@pytest.mark.parametrize("name", ["sat024", "sat040", "rate", "best"])
+def test_commands_are_finite_and_within_the_variant_limits(glide, name):
+    run = run_heading(ParafoilModel(delta_a_limit=0.4), name, glide.state, lambda t: math.radians(90.0 if t > 1 else 0.0), 20.0)
+    v = VARIANTS[name]
+    assert run["diverged_at"] is None and np.isfinite(run["delta_a"]).all()
+    assert np.abs(run["delta_a"]).max() <= v.delta_a_limit + 1e-12
+    if v.rate_limit:
+        assert np.abs(np.diff(run["delta_a"])).max() <= v.rate_limit * 0.02 + 1e-12
+    assert abs(math.degrees(run["states"][-1, 8]) - 90.0) < 2.0
+
+
+def _episode(env, policy, seed):
+    obs, info = env.reset(seed=seed)
+    infos, done = [info], False
+    while not done:
+        action, _ = policy.predict(obs)
+        obs, _, term, trunc, info = env.step(action)
+        infos.append(info)
+        done = term or trunc
+    return infos
+
+
+def test_ndi_policy_settles_after_each_heading_step():
+    env = gym.make("Parafoil9DOF-Heading-v0", frame_skip=5)
+    infos = _episode(env, NDIHeadingPolicy(env), seed=3)
+    commands = np.array([i["heading_command_deg"] for i in infos])
+    errors = np.array([i["heading_error_deg"] for i in infos])
+    change = np.flatnonzero(np.abs(np.diff(commands)) > 1e-9) + 1
+    for start, stop in zip(change, list(change[1:]) + [len(infos)], strict=True):
+        settled = errors[start:stop][int(15.0 / 0.1):]            # 15 s after the step
+        assert np.abs(settled).max() < 3.0
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_orbit_policy_loses_the_height_inside_the_circle(seed):
+    env = gym.make("Parafoil9DOF-HeightLoss-v0", frame_skip=5)
+    final = _episode(env, OrbitPolicy(env), seed)[-1]
+    assert final["is_success"] and final["max_distance_m"] <= 100.0
+
+
+def test_landing_policy_lands_near_the_target_without_wind():
+    env = gym.make("Parafoil9DOF-LandingZone-v0", frame_skip=5, wind_speed=(0.0, 0.0))
+    misses = [_episode(env, LandingPolicy(env), seed)[-1]["distance_m"] for seed in range(5)]
+    assert np.median(misses) < 50.0 and max(misses) < 120.0
