@@ -87,7 +87,8 @@ def save_checkpoint(model, directory):
     state = {"raw_env": venv.venv.venv, "monitor": _monitor_state(venv.venv), "last_obs": model._last_obs,
              "last_original_obs": getattr(model, "_last_original_obs", None),
              "last_episode_starts": model._last_episode_starts, "torch_rng": torch.get_rng_state(),
-             "numpy_rng": np.random.get_state(), "python_rng": random.getstate()}
+             "python_rng": random.getstate(),
+             "numpy_rng": np.random.get_state()}  # noqa: NPY002  (SB3 seeds the legacy global RNG)
     with open(paths["state"], "wb") as fh:
         pickle.dump(state, fh)
     return paths["model"]
@@ -209,7 +210,7 @@ def _restore_state(model, venv, path):
         model._last_original_obs = state["last_original_obs"]
     model._last_episode_starts = state["last_episode_starts"]
     torch.set_rng_state(state["torch_rng"])
-    np.random.set_state(state["numpy_rng"])
+    np.random.set_state(state["numpy_rng"])  # noqa: NPY002
     random.setstate(state["python_rng"])
 
 

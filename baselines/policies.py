@@ -95,14 +95,14 @@ class LandingPolicy(_EnginePolicy):
 
     Wind-aware: it reads the steady wind the environment applies (an ideal wind
     estimate). Glide performance from the trim: `airspeed_h` (m/s horizontal
-    air speed) and `sink` (m/s); a turn onto the target at `turn_rate` costs
+    air speed) and `sink` (m/s); a turn onto the target at `turn_rate` (rad/s) costs
     height at `turn_sink` (m/s, the stalled turn).
     """
 
     HOMING, LOITER, FINAL = range(3)
 
     def __init__(self, env, variant="best", final_leg_m=150.0, loiter_radius_m=45.0, margin_m=5.0,
-                 flare_height_m=5.0, airspeed_h=10.95, sink=3.83, turn_rate=math.radians(15.0), turn_sink=5.7):
+                 flare_height_m=5.0, airspeed_h=10.95, sink=3.83, turn_rate=0.26, turn_sink=5.7):
         super().__init__(env, variant)
         self.final_leg_m, self.loiter_radius_m, self.margin_m = final_leg_m, loiter_radius_m, margin_m
         self.flare_height_m, self.airspeed_h, self.sink = flare_height_m, airspeed_h, sink

@@ -18,8 +18,8 @@ def main():
     print("| yaw-rate cap (deg/s) | omega_r | omega_psi | heading RMS (deg) | worst settling (s) | "
           "worst overshoot (deg) | saturated fraction |")
     print("|---:|---:|---:|---:|---:|---:|---:|")
-    for cap, (w_r, w_psi) in itertools.product((None, 12, 14, 15, 16),
-                                               ((5.0, 2.0), (1.5, 0.6), (2.0, 0.8), (3.0, 0.8), (3.0, 1.0), (5.0, 1.0))):
+    bandwidths = ((5.0, 2.0), (1.5, 0.6), (2.0, 0.8), (3.0, 0.8), (3.0, 1.0), (5.0, 1.0))
+    for cap, (w_r, w_psi) in itertools.product((None, 12, 14, 15, 16), bandwidths):
         variant = NDIVariant("grid", 0.24, 0.24, None if cap is None else math.radians(cap), w_r, w_psi)
         m = ndi_metrics(run_heading(model, variant, x0, _heading_command, FIG14_DURATION))
         print(f"| {cap or '-'} | {w_r} | {w_psi} | {m['heading_rms_deg']:.2f} | {max(m['settling_s']):.1f} | "

@@ -352,8 +352,9 @@ def ndi_validation(ndi):
                  note=f"r_cmd = {deg(ndi['r_ss']):.2f} deg/s, ideal actuator")]
     for name in ("sat040", "sat024", "best"):
         m = ndi_metrics(ndi[name])
+        settling = ", ".join(f"{s:.1f}" for s in m["settling_s"])
         rows.append(_row(f"Fig. 14 sequence, {name}: heading error 35 s after the last step (deg)", "Sec. VI-F",
-                         0.0, m["final_error_deg"], 1.0, note=f"settling {', '.join(f'{s:.1f}' for s in m['settling_s'])} s"))
+                         0.0, m["final_error_deg"], 1.0, note=f"settling {settling} s"))
     return rows
 
 
@@ -361,7 +362,8 @@ def ndi_table(ndi):
     from baselines.ndi import VARIANTS
 
     lines = ["| variant | heading RMS (deg) | settling per step (s, 5 deg band) | overshoot per step (deg) | "
-             "saturated fraction | max delta_a | max demand | diverged at (s) |", "|---|---:|---|---|---:|---:|---:|---|"]
+             "saturated fraction | max delta_a | max demand | diverged at (s) |",
+             "|---|---:|---|---|---:|---:|---:|---|"]
     metrics = {}
     for name, variant in VARIANTS.items():
         m = metrics[name] = ndi_metrics(ndi[name])

@@ -54,7 +54,8 @@ def test_the_paper_row_six_is_the_yaw_acceleration(model, glide):
 
 @pytest.mark.parametrize("name", ["sat024", "sat040", "rate", "best"])
 def test_commands_are_finite_and_within_the_variant_limits(glide, name):
-    run = run_heading(ParafoilModel(delta_a_limit=0.4), name, glide.state, lambda t: math.radians(90.0 if t > 1 else 0.0), 20.0)
+    command = lambda t: math.radians(90.0 if t > 1 else 0.0)  # noqa: E731
+    run = run_heading(ParafoilModel(delta_a_limit=0.4), name, glide.state, command, 20.0)
     v = VARIANTS[name]
     assert run["diverged_at"] is None and np.isfinite(run["delta_a"]).all()
     assert np.abs(run["delta_a"]).max() <= v.delta_a_limit + 1e-12
