@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 import os
 
@@ -69,6 +70,17 @@ class ParafoilModel:
 
     def __repr__(self):
         return f"ParafoilModel(rigging_deg={self.params.rigging_deg:.3g})"
+
+    def with_params(self, **changes):
+        """A model with some parameters changed, sharing the (unchanged) tables; for
+        continuation in parameters such as the rigging angle (`rigging_rad`)."""
+        if any(k.endswith("_table") or k.startswith("table_") for k in changes):
+            return ParafoilModel(self.params.replace(**changes), self.delta_a_limit)
+        other = copy.copy(self)
+        other.params = self.params.replace(**changes)
+        other._P = dyn.pack(other.params)
+        other._P_rows = other._P[None, :]
+        return other
 
     def _batch(self, state, controls, wind):
         """Validated, writable C-contiguous (N, 18), (N, 2), (N, 3) rows."""

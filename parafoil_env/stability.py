@@ -79,3 +79,13 @@ def reduced_eigenvalues(model, state, controls, wind=None):
     """Eigenvalues of `reduced_jacobian`, sorted by decreasing real part."""
     ev = np.linalg.eigvals(reduced_jacobian(model, state, controls, wind))
     return ev[np.argsort(-ev.real)]
+
+
+def reduced_eigenvalues_turn(model, state, controls, omega, wind=None):
+    """Spectrum of a steady turn at heading rate `omega`: the Jacobian of the
+    co-rotating field f - omega g (g the heading generator), reduced as above."""
+    dg = np.zeros((15, 15))
+    dg[12, 13], dg[13, 12] = -1.0, 1.0        # d/dchi of g's velocity part (-vc, uc)
+    j = jacobian(model, state, controls, wind) - omega * dg
+    ev = np.linalg.eigvals(reduced_jacobian(model, state, controls, wind, jac=j))
+    return ev[np.argsort(-ev.real)]

@@ -1,0 +1,66 @@
+"""Steady turns (Sec. V) as equilibria in a frame that turns with the heading.
+
+A steady turn at rate omega satisfies chi_dot = omega g(chi), g the heading
+generator (both yaws advance at omega, the velocity (uc, vc) rotates): the
+motion is an equilibrium once the heading rotation is factored out. The
+payload turns with the system (no spin about its line relative to it). Gauges:
+psi_p = 0 and psi_b = 0 (heading and payload yaw are neutral); unknowns the
+other 13 components of chi and omega; the rb equation holds identically when
+Ib_xx = Ib_yy (rb is then a first integral), so the system is solved in the
+least-squares sense, exactly consistent at a solution.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from parafoil_env.stability import CHI, symmetry_generators
+
+FREE = [i for i in range(3, 18) if i not in (5, 8)]      # chi without psi_b, psi_p
+
+
+def turn_residual(model, z, controls):
+    x = np.zeros(18)
+    x[FREE] = z[:-1]
+    f, _ = model.derivatives(x, controls)
+    return f[CHI] - z[-1] * symmetry_generators(x)[:, 0]
+
+
+def solve_turn(model, controls, guess):
+    """(state (18,), omega) of the steady turn nearest to `guess` = (state, omega)."""
+    x0, w0 = guess
+    z0 = np.append(np.asarray(x0)[FREE], w0)
+    sol = least_squares(lambda z: turn_residual(model, z, controls), z0, xtol=1e-14, ftol=1e-14, gtol=1e-14,
+                        method="lm")
+    x = np.zeros(18)
+    x[FREE] = sol.x[:-1]
+    return x, float(sol.x[-1]), float(np.abs(sol.fun).max())
+
+
+def turn_quantities(model, x, omega, controls):
+    out = model.outputs(x, controls)
+    speed = math.hypot(x[15], x[16])
+    return {"yaw_rate_deg_s": math.degrees(x[14]), "turn_rate_deg_s": math.degrees(omega),
+            "radius_m": speed / abs(omega) if omega else math.inf, "sink_rate_m_s": x[17],
+            "alpha_deg": math.degrees(out["alpha_p"]), "bank_deg": math.degrees(x[6]),
+            "sideslip_deg": math.degrees(out["beta_p"]), "gamma_deg": math.degrees(out["gamma"])}
+
+
+def continue_turns(model, glide_state, delta_s, delta_a_values):
+    """Natural-parameter continuation in delta_a from the straight glide; each point
+    with the symmetry-reduced stability of the turning equilibrium."""
+    from parafoil_env.stability import reduced_eigenvalues_turn
+
+    rows, guess = [], (glide_state, 0.0)
+    for da in delta_a_values:
+        controls = (float(delta_s), float(da))
+        x, omega, residual = solve_turn(model, controls, guess)
+        ev = reduced_eigenvalues_turn(model, x, controls, omega)
+        rows.append({"delta_a": float(da), "residual": residual, "state": x, "omega": omega,
+                     "stable": bool(ev.real.max() < 1e-9), "eigenvalues": ev,
+                     **turn_quantities(model, x, omega, controls)})
+        guess = (x, omega)
+    return rows
