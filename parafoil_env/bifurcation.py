@@ -77,13 +77,11 @@ def figure_design(branches, path):
     for ds, ax, key, label in ((0.0, a1, "ratio", "zero-brake glide ratio L/D (stable trims)"),
                                (1.0, a2, "gamma_deg", "full-brake glide angle (deg, stable trims)")):
         for b in branches.get(ds, []):
-            pts = [p for p in b.points if p.stable]
             mu = np.array([p.mu_deg for p in b.points])
             y = np.array([1.0 / math.tan(math.radians(p.gamma_deg)) if key == "ratio" else p.gamma_deg
                           for p in b.points])
             mask = np.array([p.stable for p in b.points])
             ax.plot(mu, np.where(mask, y, np.nan), "-", color=COLORS[ds])
-            del pts
         ax.axvline(9.0, color="k", ls=":", label="paper's choice mu = 9 deg")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
@@ -208,8 +206,8 @@ def main(argv=None):
                             "stable"]),
           "\n## Steady turns at mu = 9 deg\n",
           _md_table([r for k, r in enumerate(turn_rows) if k % 4 == 0],
-                    ["delta_s", "delta_a", "yaw_rate_deg_s", "turn_rate_deg_s", "radius_m", "sink_rate_m_s", "alpha_deg",
-                     "bank_deg", "sideslip_deg", "stable", "residual"]),
+                    ["delta_s", "delta_a", "yaw_rate_deg_s", "turn_rate_deg_s", "radius_m", "sink_rate_m_s",
+                     "alpha_deg", "bank_deg", "sideslip_deg", "stable", "residual"]),
           "\n## Steady turns: continuation against simulation (Fig. 11 runs, mean over 120-150 s)\n",
           _md_table(check, list(check[0].keys()))]
     (args.out / "bifurcation.md").write_text("\n".join(md))
