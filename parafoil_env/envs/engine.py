@@ -20,9 +20,10 @@ DEFAULT_WIND = {"heading": (0.0, 0.0), "height_loss": (0.0, 0.0), "landing_zone"
 def check_actions(actions, n):
     """(n, 2) float64 actions clipped to [-1, 1]; ValueError for a bad shape or non-finite values."""
     a = np.asarray(actions, dtype=np.float64)
-    if a.shape != ((2,) if n == 1 else (n, 2)):
+    if a.shape != (n, 2) and not (n == 1 and a.shape == (2,)):
         raise ValueError(f"action must have shape {(2,) if n == 1 else (n, 2)}, got {a.shape}")
     if n == 1:
+        a = a.reshape(2)
         a0, a1 = float(a[0]), float(a[1])
         if not (math.isfinite(a0) and math.isfinite(a1)):
             raise ValueError(f"action must be finite, got {[a0, a1]}")
