@@ -1,0 +1,232 @@
+"""The benchmark: random, NDI, guidance, PPO and SAC on the three tasks, nominal and in wind.
+
+    python -m agents.benchmark                  # trained runs in runs/, 50 scenarios, writes docs/
+    python -m agents.benchmark --pretrained     # the committed agents in agents/pretrained/
+    python -m agents.benchmark --quick          # train tiny agents and run everything end to end
+
+Every controller meets the same scenario seeds (paired comparisons). For RL the
+interquartile mean (IQM) over all training-seed x scenario scores is given with a
+95% stratified-bootstrap interval, and the probability that RL beats the task's
+analytic baseline on a paired scenario.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.stats import trim_mean
+
+from agents.evaluation import CONDITIONS, TASK_OF_ID, RandomController, SB3Controller, evaluate
+from baselines.policies import LandingPolicy, NDIHeadingPolicy, OrbitPolicy
+
+BASE_SEED = 100_000           # scenario seeds, disjoint from training and EvalCallback seeds
+SHORT = {"Parafoil9DOF-Heading-v0": "heading", "Parafoil9DOF-HeightLoss-v0": "heightloss",
+         "Parafoil9DOF-LandingZone-v0": "landingzone"}
+# the score each task is ranked by (lower is better) and the columns of its table
+PRIMARY = {"heading": "heading_rms_deg", "height_loss": "time_s", "landing_zone": "miss_m"}
+COLUMNS = {
+    "heading": ["return", "heading_rms_deg", "settling_s", "overshoot_deg", "mean_abs_delta_a", "brake_travel"],
+    "height_loss": ["return", "success", "time_s", "max_distance_m"],
+    "landing_zone": ["return", "success", "miss_m", "cep50_m", "cep90_m", "touchdown_vertical_m_s",
+                     "touchdown_horizontal_m_s"],
+}
+
+
+def analytic_controllers(env_id):
+    task = TASK_OF_ID[env_id]
+    out = {"random": lambda env: RandomController(env)}
+    if task == "heading":
+        out["NDI (paper)"] = lambda env: NDIHeadingPolicy(env, "paper")
+        out["NDI (best)"] = lambda env: NDIHeadingPolicy(env, "best")
+    elif task == "height_loss":
+        out["orbit guidance + NDI"] = lambda env: OrbitPolicy(env)
+    else:
+        out["T-approach guidance + NDI"] = lambda env: LandingPolicy(env)
+    return out
+
+
+def reference_name(env_id):
+    return {"heading": "NDI (best)", "height_loss": "orbit guidance + NDI",
+            "landing_zone": "T-approach guidance + NDI"}[TASK_OF_ID[env_id]]
+
+
+def find_models(runs, algo, env_id, seeds, pretrained):
+    """[(label, model zip, vecnormalize pkl)] of the trained agents to evaluate."""
+    if pretrained:
+        base = Path(__file__).parent / "pretrained" / f"{algo}_{SHORT[env_id]}"
+        return [(f"{algo}-pretrained", base.with_suffix(".zip"), base.with_suffix(".pkl"))] \
+            if base.with_suffix(".zip").exists() else []
+    found = []
+    for seed in seeds:
+        run = Path(runs) / f"{algo}_{SHORT[env_id]}_seed{seed}"
+        for model, norm in (("best_model.zip", "best_vecnormalize.pkl"), ("final_model.zip", "vecnormalize.pkl")):
+            if (run / model).exists() and (run / norm).exists():
+                found.append((f"{algo}-seed{seed}", run / model, run / norm))
+                break
+    return found
+
+
+def score(rows, key, task):
+    """Per-episode scores, lower is better (failures of height loss count as the time limit)."""
+    if task == "height_loss":
+        return np.array([r["time_s"] if r["success"] else 200.0 for r in rows])
+    return np.array([r[key] for r in rows], dtype=float)
+
+
+def iqm_ci(per_seed, n_boot=2000, seed=0):
+    """IQM over pooled seed x episode scores and its 95% stratified-bootstrap interval."""
+    rng = np.random.default_rng(seed)
+    pooled = np.concatenate(per_seed)
+    boots = []
+    for _ in range(n_boot):
+        sample = np.concatenate([s[rng.integers(0, s.size, s.size)] for s in per_seed])
+        boots.append(trim_mean(sample, 0.25))
+    return float(trim_mean(pooled, 0.25)), float(np.percentile(boots, 2.5)), float(np.percentile(boots, 97.5))
+
+
+def landing_extras(rows):
+    miss = np.array([r["miss_m"] for r in rows])
+    return {"cep50_m": float(np.percentile(miss, 50)), "cep90_m": float(np.percentile(miss, 90))}
+
+
+def table_row(name, rows, task):
+    cells = {}
+    for col in COLUMNS[task]:
+        if col in ("cep50_m", "cep90_m"):
+            cells[col] = landing_extras(rows)[col]
+        elif col == "success":
+            cells[col] = float(np.mean([r["success"] for r in rows]))
+        else:
+            vals = np.array([r[col] for r in rows], dtype=float)
+            cells[col] = float(np.nanmean(vals)) if np.isfinite(vals).any() else math.nan
+    return name, cells
+
+
+def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_skip=5):
+    results = {}
+    for env_id in env_ids:
+        task = TASK_OF_ID[env_id]
+        for condition in conditions:
+            key = f"{env_id}|{condition}"
+            entry = results[key] = {"controllers": {}, "rl": {}}
+            for name, make in analytic_controllers(env_id).items():
+                entry["controllers"][name] = evaluate(env_id, make, condition, n_episodes, BASE_SEED, frame_skip)
+            ref = score(entry["controllers"][reference_name(env_id)], PRIMARY[task], task)
+            for algo in ("ppo", "sac"):
+                per_seed, wins = [], []
+                for label, model, norm in find_models(runs, algo, env_id, seeds, pretrained):
+                    ctl = SB3Controller(algo, model, norm)
+                    rows = evaluate(env_id, lambda env, c=ctl: c, condition, n_episodes, BASE_SEED, frame_skip)
+                    entry["controllers"][label] = rows
+                    s = score(rows, PRIMARY[task], task)
+                    per_seed.append(s)
+                    wins.append(np.mean(s < ref))
+                if per_seed:
+                    iqm, lo, hi = iqm_ci(per_seed)
+                    pooled_rows = [r for lab, rows in entry["controllers"].items() if lab.startswith(algo) for r in rows]
+                    entry["rl"][algo] = {"iqm": iqm, "ci95": [lo, hi], "p_beats_reference": float(np.mean(wins)),
+                                         "seeds": len(per_seed), "pooled": table_row(algo, pooled_rows, task)[1]}
+    return results
+
+
+def markdown(results, n_episodes):
+    lines = [f"Each row: mean over {n_episodes} fixed scenarios (seeds {BASE_SEED}...). RL rows per training seed; "
+             "the IQM line pools seeds x scenarios of the primary score (lower is better; height loss: time to "
+             "lose the height, failures counted as 200 s) with a 95% stratified-bootstrap interval, and "
+             "P(beat) is the fraction of paired scenarios where RL scores better than the analytic reference.\n"]
+    for key, entry in results.items():
+        env_id, condition = key.split("|")
+        task = TASK_OF_ID[env_id]
+        cols = COLUMNS[task]
+        lines.append(f"\n### {env_id}, {condition}\n")
+        lines.append("| controller | " + " | ".join(cols) + " |")
+        lines.append("|---|" + "---:|" * len(cols))
+        for name, rows in entry["controllers"].items():
+            _, cells = table_row(name, rows, task)
+            lines.append(f"| {name} | " + " | ".join(f"{cells[c]:.3g}" for c in cols) + " |")
+        for algo, rl in entry["rl"].items():
+            lines.append(f"| **{algo.upper()} IQM ({rl['seeds']} seeds)**: {PRIMARY[task]} {rl['iqm']:.3g} "
+                         f"[{rl['ci95'][0]:.3g}, {rl['ci95'][1]:.3g}], P(beat {reference_name(env_id)}) = "
+                         f"{rl['p_beats_reference']:.2f} |" + " |" * len(cols))
+    return "\n".join(lines) + "\n"
+
+
+def learning_curves(runs, env_ids, seeds, path):
+    import csv
+
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(env_ids), 2, figsize=(11, 3.2 * len(env_ids)), squeeze=False)
+    for row, env_id in enumerate(env_ids):
+        for algo, color in (("ppo", "tab:blue"), ("sac", "tab:red")):
+            for seed in seeds:
+                f = Path(runs) / f"{algo}_{SHORT[env_id]}_seed{seed}" / "progress.csv"
+                if not f.exists():
+                    continue
+                with open(f) as fh:
+                    data = [r for r in csv.DictReader(fh) if r.get("eval/mean_reward")]
+                if not data:
+                    continue
+                steps = [float(r["time/total_timesteps"]) for r in data]
+                wall = [float(r["time/time_elapsed"]) / 60 if r.get("time/time_elapsed") else math.nan for r in data]
+                ret = [float(r["eval/mean_reward"]) for r in data]
+                label = algo.upper() if seed == seeds[0] else None
+                axes[row, 0].plot(steps, ret, color=color, alpha=0.7, label=label)
+                axes[row, 1].plot(wall, ret, color=color, alpha=0.7, label=label)
+        axes[row, 0].set_ylabel(f"{SHORT[env_id]}\neval return")
+        axes[row, 0].set_xlabel("environment steps")
+        axes[row, 1].set_xlabel("wall-clock (min, 2-core machine)")
+        for ax in axes[row]:
+            ax.grid(alpha=0.3)
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=8)
+    fig.suptitle("Learning curves (EvalCallback, deterministic policy, 8 fixed episodes)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--episodes", type=int, default=50)
+    parser.add_argument("--runs", default="runs", help="training run directories")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="training seeds")
+    parser.add_argument("--out", type=Path, default=Path("docs"))
+    parser.add_argument("--pretrained", action="store_true", help="evaluate agents/pretrained/ instead of --runs")
+    parser.add_argument("--quick", action="store_true", help="tiny training and evaluation, end to end")
+    parser.add_argument("--env", nargs="+", default=list(TASK_OF_ID), help="environment ids")
+    parser.add_argument("--conditions", nargs="+", default=list(CONDITIONS), choices=list(CONDITIONS))
+    args = parser.parse_args(argv)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    args.out.mkdir(parents=True, exist_ok=True)
+    started = time.time()
+    if args.quick:
+        from agents.training import train
+
+        args.runs = tempfile.mkdtemp(prefix="parafoil-quick-")
+        args.seeds = [0]
+        args.episodes = min(args.episodes, 4)
+        for env_id in args.env:
+            for algo, steps in (("ppo", 4096), ("sac", 600)):
+                train(algo, env_id, steps, 0, None, None, f"{args.runs}/{algo}_{SHORT[env_id]}_seed0",
+                      progress_bar=False, checkpoint_freq=10**9)
+    results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained)
+    (args.out / "benchmark.json").write_text(json.dumps(results, indent=1, default=float))
+    table = markdown(results, args.episodes)
+    (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{table}\nEvaluation time {time.time() - started:.0f} s.\n")
+    if not args.pretrained:
+        learning_curves(args.runs, args.env, args.seeds, args.out / "learning_curves.png")
+    print(table)
+    return results
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,148 @@
+"""One evaluation loop for every controller: fixed scenario seeds, per-episode task metrics.
+
+A controller is anything with SB3's `predict(obs, state, episode_start, deterministic)`:
+the analytic baselines (bound to the evaluation env) or a trained SB3 model with
+its VecNormalize statistics. Scenario i is the native vector env's sub-environment
+seeded `base_seed + i`, identical to a scalar env reset with that seed.
+"""
+
+from __future__ import annotations
+
+import math
+import pickle
+
+import numpy as np
+
+import parafoil_env  # noqa: F401  (registers the ids)
+from parafoil_env.envs.env import ParafoilVectorEnv
+
+TASK_OF_ID = {"Parafoil9DOF-Heading-v0": "heading", "Parafoil9DOF-HeightLoss-v0": "height_loss",
+              "Parafoil9DOF-LandingZone-v0": "landing_zone"}
+CONDITIONS = {
+    "nominal": {},
+    "wind+turbulence": {"wind_speed": (0.0, 5.0), "turbulence_w20": 6.0},
+}
+
+
+def make_eval_env(env_id, n, condition, frame_skip=5):
+    kwargs = {"frame_skip": frame_skip, **CONDITIONS[condition]}
+    return ParafoilVectorEnv(TASK_OF_ID[env_id], num_envs=n, **kwargs)
+
+
+class SB3Controller:
+    """A trained SB3 model with its observation normalisation."""
+
+    def __init__(self, algo, model_path, vecnormalize_path=None):
+        from agents.training import algorithms
+
+        self.model = algorithms()[algo].load(model_path, device="cpu")
+        self.norm = None
+        if vecnormalize_path is not None:
+            with open(vecnormalize_path, "rb") as fh:
+                self.norm = pickle.load(fh)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        obs = self.norm.normalize_obs(observation) if self.norm is not None else observation
+        return self.model.predict(obs, state=state, episode_start=episode_start, deterministic=deterministic)
+
+
+class RandomController:
+    def __init__(self, env, seed=0):
+        self.rng = np.random.default_rng(seed)
+        self.n = env.num_envs
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        return self.rng.uniform(-1, 1, (self.n, 2)).astype(np.float32), state
+
+
+def run_episodes(env, controller, base_seed, max_steps=None):
+    """One episode per sub-environment; returns per-episode series and final infos."""
+    n = env.num_envs
+    obs, info = env.reset(seed=base_seed)
+    done = np.zeros(n, dtype=bool)
+    finals = [None] * n
+    series = {"heading_error_deg": [], "heading_command_deg": [], "brakes": []}
+    returns = np.zeros(n)
+    steps = 0
+    while not done.all():
+        action, _ = controller.predict(obs, deterministic=True)
+        obs, reward, term, trunc, info = env.step(action)
+        active = ~done
+        returns[active] += reward[active]
+        keep = active & ~(term | trunc)          # a finished row's info already shows its next episode
+        for key in series:
+            if key in info:
+                series[key].append(np.where(keep[:, None] if info[key].ndim > 1 else keep, info[key], np.nan))
+        for i in np.flatnonzero((term | trunc) & active):
+            finals[i] = info["final_info"][i]
+            done[i] = True
+        steps += 1
+        if max_steps is not None and steps >= max_steps:
+            break
+    return {k: np.array(v) for k, v in series.items() if v}, finals, returns
+
+
+def heading_metrics(series, dt, band_deg=5.0):
+    """Per episode: heading RMS, mean settling time and overshoot after command changes,
+    mean |delta_a| and brake travel (sum of |change| of both brakes)."""
+    err = series["heading_error_deg"]            # (T, n)
+    cmd = series["heading_command_deg"]
+    brakes = series["brakes"]                    # (T, n, 2)
+    out = []
+    for i in range(err.shape[1]):
+        valid = ~np.isnan(err[:, i])
+        e, c, b = err[valid, i], cmd[valid, i], brakes[valid, i]
+        jumps = np.flatnonzero(np.abs(np.diff(c)) > 1e-9) + 1      # the command changed
+        settles, overshoots = [], []
+        for k, start in enumerate(jumps):
+            stop = jumps[k + 1] if k + 1 < jumps.size else e.size
+            seg = e[start:stop]
+            outside = np.flatnonzero(np.abs(seg) > band_deg)
+            if outside.size and outside[-1] == seg.size - 1:
+                settles.append(math.nan)
+            else:
+                settles.append((outside[-1] + 1) * dt if outside.size else 0.0)
+            sign = np.sign(seg[0]) or 1.0
+            overshoots.append(max(0.0, float(np.max(-sign * seg))))
+        out.append({"heading_rms_deg": float(np.sqrt(np.mean(e ** 2))),
+                    "settling_s": float(np.nanmean(settles)) if settles and not np.all(np.isnan(settles)) else math.nan,
+                    "unsettled_steps": int(np.sum(np.isnan(settles))),
+                    "overshoot_deg": float(np.mean(overshoots)) if overshoots else 0.0,
+                    "mean_abs_delta_a": float(np.mean(np.abs(b[:, 1]))),
+                    "brake_travel": float(np.sum(np.abs(np.diff(b[:, 0]))) + np.sum(np.abs(np.diff(b[:, 1]))))})
+    return out
+
+
+def height_loss_metrics(finals):
+    return [{"success": bool(f["is_success"]), "time_s": f["time_s"], "max_distance_m": f["max_distance_m"]}
+            for f in finals]
+
+
+def landing_metrics(finals):
+    return [{"success": bool(f["is_success"]), "miss_m": f["distance_m"],
+             "touchdown_vertical_m_s": f["vertical_speed_m_s"], "touchdown_horizontal_m_s": f["horizontal_speed_m_s"],
+             "touchdown": f.get("end_reason") == "touchdown"} for f in finals]
+
+
+def evaluate(env_id, make_controller, condition, n_episodes, base_seed, frame_skip=5):
+    """Per-episode metrics of one controller on `n_episodes` fixed scenarios."""
+    env = make_eval_env(env_id, n_episodes, condition, frame_skip)
+    controller = make_controller(env)
+    series, finals, returns = run_episodes(env, controller, base_seed)
+    task = TASK_OF_ID[env_id]
+    if task == "heading":
+        rows = heading_metrics(series, env.engine.dt)
+    elif task == "height_loss":
+        rows = height_loss_metrics(finals)
+    else:
+        rows = landing_metrics(finals)
+    for row, ret in zip(rows, returns, strict=True):
+        row["return"] = float(ret)
+    return rows
+
+
+def summary_stats(values):
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    return float(np.mean(values)) if values.size else math.nan
+

@@ -1,0 +1,60 @@
+"""Training and the benchmark on tiny budgets (no timing, no learning claims)."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from agents import benchmark
+from agents.training import load_hyperparams, train
+
+
+def test_unknown_algorithm_env_and_bad_file_give_clear_errors(tmp_path):
+    for args, message in ((["--algo", "dqn"], "invalid choice"), (["--algo", "ppo", "--env", "CartPole-v1"],
+                                                                  "unknown env id")):
+        proc = subprocess.run([sys.executable, "train.py", *args], capture_output=True, text=True)
+        assert proc.returncode == 2 and message in proc.stderr
+    bad = tmp_path / "bad.yml"
+    bad.write_text("Parafoil9DOF-Heading-v0: [unclosed\n")
+    with pytest.raises(ValueError, match="malformed"):
+        load_hyperparams("ppo", "Parafoil9DOF-Heading-v0", bad)
+    bad.write_text("Parafoil9DOF-Heading-v0: {n_envs: two}\n")
+    with pytest.raises(ValueError, match="n_envs"):
+        load_hyperparams("ppo", "Parafoil9DOF-Heading-v0", bad)
+    bad.write_text("Parafoil9DOF-Heading-v0: {not_a_ppo_argument: 1}\n")
+    with pytest.raises(ValueError, match="not_a_ppo_argument"):
+        train("ppo", timesteps=64, hyperparams=bad, output=tmp_path / "run", progress_bar=False)
+
+
+def test_training_writes_models_logs_and_checkpoints(tmp_path):
+    run = train("sac", timesteps=700, output=tmp_path / "sac", progress_bar=False, checkpoint_freq=500)
+    for name in ("final_model.zip", "vecnormalize.pkl", "progress.csv", "config.yml"):
+        assert (run / name).exists()
+    assert list((run / "checkpoints").glob("rl_model_500_steps.zip"))
+
+
+def test_resume_continues_like_an_uninterrupted_run(tmp_path):
+    import torch
+    from stable_baselines3 import SAC
+
+    full = train("sac", timesteps=900, seed=3, output=tmp_path / "full", progress_bar=False, checkpoint_freq=600)
+    part = train("sac", timesteps=900, seed=3, output=tmp_path / "part", progress_bar=False, checkpoint_freq=600)
+    resumed = train("sac", timesteps=900, seed=3, output=tmp_path / "part",
+                    resume=part / "checkpoints" / "rl_model_600_steps.zip", progress_bar=False, checkpoint_freq=10**6)
+    a = SAC.load(full / "final_model.zip").policy.state_dict()
+    b = SAC.load(resumed / "final_model.zip").policy.state_dict()
+    assert all(torch.allclose(a[k], b[k]) for k in a)
+
+
+def test_quick_benchmark_runs_end_to_end(tmp_path):
+    results = benchmark.main(["--quick", "--out", str(tmp_path), "--env", "Parafoil9DOF-LandingZone-v0",
+                              "--conditions", "nominal"])
+    entry = results["Parafoil9DOF-LandingZone-v0|nominal"]
+    assert {"random", "T-approach guidance + NDI", "ppo-seed0", "sac-seed0"} <= set(entry["controllers"])
+    assert set(entry["rl"]) == {"ppo", "sac"}
+    data = json.loads((tmp_path / "benchmark.json").read_text())
+    miss = [r["miss_m"] for r in data["Parafoil9DOF-LandingZone-v0|nominal"]["controllers"]["random"]]
+    assert len(miss) == 4 and np.isfinite(miss).all()
+    assert (tmp_path / "benchmark.md").exists() and (tmp_path / "learning_curves.png").exists()
