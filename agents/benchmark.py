@@ -129,7 +129,8 @@ def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_sk
                     wins.append(np.mean(s < ref))
                 if per_seed:
                     iqm, lo, hi = iqm_ci(per_seed)
-                    pooled_rows = [r for lab, rows in entry["controllers"].items() if lab.startswith(algo) for r in rows]
+                    pooled_rows = [r for lab, rows in entry["controllers"].items() if lab.startswith(algo)
+                                   for r in rows]
                     entry["rl"][algo] = {"iqm": iqm, "ci95": [lo, hi], "p_beats_reference": float(np.mean(wins)),
                                          "seeds": len(per_seed), "pooled": table_row(algo, pooled_rows, task)[1]}
     return results
