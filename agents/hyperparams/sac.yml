@@ -4,7 +4,7 @@
 # Keys other than n_timesteps,
 # n_envs, env_kwargs, normalize, eval_freq and n_eval_episodes go to stable_baselines3.SAC.
 Parafoil9DOF-Heading-v0:
-  n_timesteps: 150000
+  n_timesteps: 80000
   n_envs: 1
   policy: MlpPolicy
   env_kwargs: {frame_skip: 5}
@@ -18,11 +18,11 @@ Parafoil9DOF-Heading-v0:
   train_freq: 1
   gradient_steps: 1
   policy_kwargs: {net_arch: [128, 128]}
-  eval_freq: 15000
+  eval_freq: 10000
   n_eval_episodes: 8
 
 Parafoil9DOF-HeightLoss-v0:
-  n_timesteps: 150000
+  n_timesteps: 80000
   n_envs: 1
   policy: MlpPolicy
   env_kwargs: {frame_skip: 5}
@@ -36,11 +36,11 @@ Parafoil9DOF-HeightLoss-v0:
   train_freq: 1
   gradient_steps: 1
   policy_kwargs: {net_arch: [128, 128]}
-  eval_freq: 15000
+  eval_freq: 10000
   n_eval_episodes: 8
 
 Parafoil9DOF-LandingZone-v0:
-  n_timesteps: 150000
+  n_timesteps: 80000
   n_envs: 1
   policy: MlpPolicy
   env_kwargs: {frame_skip: 5}
@@ -54,5 +54,5 @@ Parafoil9DOF-LandingZone-v0:
   train_freq: 1
   gradient_steps: 1
   policy_kwargs: {net_arch: [128, 128]}
-  eval_freq: 15000
+  eval_freq: 10000
   n_eval_episodes: 8
