@@ -193,6 +193,66 @@ def learning_curves(runs, env_ids, seeds, path):
     plt.close(fig)
 
 
+def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=5):
+    """Ground tracks (and heading for the heading task) of every controller on scenario 0."""
+    import matplotlib.pyplot as plt
+
+    from agents.evaluation import make_eval_env
+
+    fig, axes = plt.subplots(1, len(env_ids), figsize=(5.5 * len(env_ids), 5), squeeze=False)
+    for ax, env_id in zip(axes[0], env_ids, strict=True):
+        makers = dict(analytic_controllers(env_id))
+        for algo in ("ppo", "sac"):
+            for label, model, norm in find_models(runs, algo, env_id, seeds, pretrained)[:1]:
+                ctl = SB3Controller(algo, model, norm)
+                makers[label] = lambda env, c=ctl: c
+        for name, make in makers.items():
+            env = make_eval_env(env_id, 1, "nominal", frame_skip)
+            ctl = make(env)
+            obs, info = env.reset(seed=BASE_SEED)
+            track = [info["state"][0, :3].copy()]
+            while True:
+                action, _ = ctl.predict(obs)
+                obs, _, term, trunc, info = env.step(action)
+                if term[0] or trunc[0]:
+                    track.append(info["final_info"][0]["state"][:3])
+                    break
+                track.append(info["state"][0, :3].copy())
+            track = np.array(track)
+            ax.plot(track[:, 1], track[:, 0], label=name, lw=1.0)
+        target = env.engine.TASK[0, :2] if TASK_OF_ID[env_id] != "heading" else None
+        if target is not None:
+            ax.plot(target[1], target[0], "k*", ms=12, label="target / zone centre")
+        ax.set_title(f"{SHORT[env_id]}, scenario {BASE_SEED}")
+        ax.set_xlabel("east (m)")
+        ax.set_ylabel("north (m)")
+        ax.axis("equal")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def export_pretrained(results, runs, seeds):
+    """Copy the best training seed per task and algorithm (primary score) to agents/pretrained/."""
+    import shutil
+
+    dest = Path(__file__).parent / "pretrained"
+    dest.mkdir(exist_ok=True)
+    for env_id in {k.split("|")[0] for k in results}:
+        task = TASK_OF_ID[env_id]
+        nominal = results[f"{env_id}|nominal"]["controllers"]
+        for algo in ("ppo", "sac"):
+            models = find_models(runs, algo, env_id, seeds, False)
+            if not models:
+                continue
+            best = min(models, key=lambda m: np.mean(score(nominal[m[0]], PRIMARY[task], task)))
+            shutil.copy(best[1], dest / f"{algo}_{SHORT[env_id]}.zip")
+            shutil.copy(best[2], dest / f"{algo}_{SHORT[env_id]}.pkl")
+            (dest / f"{algo}_{SHORT[env_id]}.txt").write_text(f"from {best[1]} ({best[0]})\n")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--episodes", type=int, default=50)
@@ -201,6 +261,8 @@ def main(argv=None):
     parser.add_argument("--out", type=Path, default=Path("docs"))
     parser.add_argument("--pretrained", action="store_true", help="evaluate agents/pretrained/ instead of --runs")
     parser.add_argument("--quick", action="store_true", help="tiny training and evaluation, end to end")
+    parser.add_argument("--export-pretrained", action="store_true",
+                        help="copy the best seed per task and algorithm to agents/pretrained/")
     parser.add_argument("--env", nargs="+", default=list(TASK_OF_ID), help="environment ids")
     parser.add_argument("--conditions", nargs="+", default=list(CONDITIONS), choices=list(CONDITIONS))
     args = parser.parse_args(argv)
@@ -225,6 +287,9 @@ def main(argv=None):
     (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{table}\nEvaluation time {time.time() - started:.0f} s.\n")
     if not args.pretrained:
         learning_curves(args.runs, args.env, args.seeds, args.out / "learning_curves.png")
+    trajectory_figure(args.env, args.runs, args.seeds, args.pretrained, args.out / "benchmark_trajectories.png")
+    if args.export_pretrained and not args.quick:
+        export_pretrained(results, args.runs, args.seeds)
     print(table)
     return results
 

@@ -58,3 +58,14 @@ def test_quick_benchmark_runs_end_to_end(tmp_path):
     miss = [r["miss_m"] for r in data["Parafoil9DOF-LandingZone-v0|nominal"]["controllers"]["random"]]
     assert len(miss) == 4 and np.isfinite(miss).all()
     assert (tmp_path / "benchmark.md").exists() and (tmp_path / "learning_curves.png").exists()
+
+
+def test_enjoy_renders_a_rollout(tmp_path):
+    from agents import enjoy
+
+    run = train("ppo", timesteps=256, n_envs=2, output=tmp_path / "ppo", progress_bar=False)
+    enjoy.main(["--algo", "ppo", "--model", str(run / "final_model.zip"), "--out", str(tmp_path / "r.png")])
+    from PIL import Image
+
+    image = np.asarray(Image.open(tmp_path / "r.png"))
+    assert image.ndim == 3 and image.std() > 0

@@ -47,8 +47,9 @@ class ParafoilEnv(gym.Env):
         super().reset(seed=seed)
         self._rngs = [self.np_random]
         self._engine.reset_rows([0], self._rngs)
-        if self._renderer is not None:
-            self._renderer.clear()
+        if self.render_mode is not None:
+            self._ensure_renderer().clear()
+            self._renderer.record(self._engine)
         return self._engine.observations()[0], self._engine.info(0)
 
     def step(self, action):
@@ -66,12 +67,15 @@ class ParafoilEnv(gym.Env):
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
             return None
-        from parafoil_env.envs.render import Renderer
+        return self._ensure_renderer().draw(self._engine)
 
+    def _ensure_renderer(self):
         if self._renderer is None:
+            from parafoil_env.envs.render import Renderer
+
             self._renderer = Renderer(self.render_mode)
             self._renderer.record(self._engine)
-        return self._renderer.draw(self._engine)
+        return self._renderer
 
     def close(self):
         if self._renderer is not None:

@@ -1,0 +1,62 @@
+"""Roll out a trained agent (or a baseline) and save a picture or a video.
+
+    python -m agents.enjoy --algo ppo --env Parafoil9DOF-Heading-v0 --out rollout.png
+    python -m agents.enjoy --algo sac --model runs/sac_heading_seed0/best_model.zip --out rollout.mp4
+
+Without --model the committed agent in agents/pretrained/ is used. A .png gets
+the last rendered frame (the whole 3-D trajectory); .mp4 records a video
+(needs moviepy).
+"""
+
+import argparse
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+import parafoil_env  # noqa: F401
+from agents.benchmark import SHORT
+from agents.evaluation import SB3Controller
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--algo", choices=["ppo", "sac"], required=True)
+    parser.add_argument("--env", default="Parafoil9DOF-Heading-v0", choices=list(SHORT))
+    parser.add_argument("--model", help="model .zip (default: agents/pretrained/<algo>_<task>.zip)")
+    parser.add_argument("--vecnormalize", help="its VecNormalize .pkl (default: next to the model)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--out", type=Path, default=Path("rollout.png"))
+    args = parser.parse_args(argv)
+    if args.model:
+        model = Path(args.model)
+        norm = Path(args.vecnormalize) if args.vecnormalize else model.with_name(
+            "best_vecnormalize.pkl" if model.name.startswith("best") else "vecnormalize.pkl")
+    else:
+        model = Path(__file__).parent / "pretrained" / f"{args.algo}_{SHORT[args.env]}.zip"
+        norm = model.with_suffix(".pkl")
+    if not model.exists():
+        parser.error(f"no model at {model}; train one with python train.py --algo {args.algo} --env {args.env}")
+    agent = SB3Controller(args.algo, model, norm)
+    env = gym.make(args.env, render_mode="rgb_array", frame_skip=5)
+    if args.out.suffix == ".mp4":
+        env = gym.wrappers.RecordVideo(env, str(args.out.parent), name_prefix=args.out.stem, disable_logger=True,
+                                       episode_trigger=lambda k: True)
+    obs, info = env.reset(seed=args.seed)
+    total, done = 0.0, False
+    while not done:
+        action, _ = agent.predict(obs[None, :])
+        obs, reward, term, trunc, info = env.step(np.asarray(action)[0])
+        total += reward
+        done = term or trunc
+    if args.out.suffix != ".mp4":
+        from PIL import Image
+
+        Image.fromarray(env.render()).save(args.out)
+    env.close()
+    summary = {k: v for k, v in info.items() if isinstance(v, (float, bool, str))}
+    print(f"return {total:.1f}; {summary}; written {args.out}")
+
+
+if __name__ == "__main__":
+    main()
