@@ -226,6 +226,16 @@ def _range(options, key):
     return lo, hi
 
 
+def _release(sim, i, rng, options, distance_key, randomization, wind):
+    """Trimmed glide at a random distance and bearing from the origin (the zone or target),
+    random height and heading; returns the distance."""
+    dist, bearing = rng.uniform(*_range(options, distance_key)), rng.uniform(-math.pi, math.pi)
+    sim.reset_row(i, rng, rng.uniform(*_range(options, "start_height")), rng.uniform(-math.pi, math.pi),
+                  position=(dist * math.cos(bearing), dist * math.sin(bearing)), wind=wind,
+                  randomization=randomization)
+    return dist
+
+
 class HeadingTask(Task):
     name = "heading"
     obs_rows = [("sin(psi_cmd - psi_p)", "heading error"), ("cos(psi_cmd - psi_p)", "heading error")]
@@ -276,10 +286,7 @@ class HeightLossTask(Task):
 
     def reset_row(self, sim, task, i, rng, randomization, wind):
         o = self.options
-        offset, bearing = rng.uniform(*_range(o, "start_offset")), rng.uniform(-math.pi, math.pi)
-        sim.reset_row(i, rng, rng.uniform(*_range(o, "start_height")), rng.uniform(-math.pi, math.pi),
-                      position=(offset * math.cos(bearing), offset * math.sin(bearing)), wind=wind,
-                      randomization=randomization)
+        offset = _release(sim, i, rng, o, "start_offset", randomization, wind)
         task[i] = (0.0, 0.0, o["target_height"], o["radius"], o["region_radius"], offset)
 
 
@@ -301,12 +308,8 @@ class LandingTask(Task):
         return {"start_height": (300.0, 600.0), "start_distance": (200.0, 800.0), "success_radius": 50.0}
 
     def reset_row(self, sim, task, i, rng, randomization, wind):
-        o = self.options
-        dist, bearing = rng.uniform(*_range(o, "start_distance")), rng.uniform(-math.pi, math.pi)
-        sim.reset_row(i, rng, rng.uniform(*_range(o, "start_height")), rng.uniform(-math.pi, math.pi),
-                      position=(dist * math.cos(bearing), dist * math.sin(bearing)), wind=wind,
-                      randomization=randomization)
-        task[i] = (0.0, 0.0, dist, o["success_radius"])
+        dist = _release(sim, i, rng, self.options, "start_distance", randomization, wind)
+        task[i] = (0.0, 0.0, dist, self.options["success_radius"])
 
 
 TASKS = {cls.name: cls for cls in (HeadingTask, HeightLossTask, LandingTask)}
