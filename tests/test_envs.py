@@ -212,3 +212,14 @@ def test_heading_command_changes_every_15_to_30_s():
     gaps = np.diff(changes) * 0.1
     assert 4 <= changes.size <= 10 and gaps.min() >= 15.0 - 1e-6 and gaps.max() <= 30.0 + 1e-6
     assert math.isclose(env.engine.dt, 0.1)
+
+
+def test_sb3_subproc_vec_env_runs():
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    venv = SubprocVecEnv([lambda: gym.make("parafoil_env:Parafoil9DOF-LandingZone-v0")] * 2)   # imports in the child
+    venv.seed(0)
+    obs = venv.reset()
+    obs, rewards, dones, infos = venv.step(np.zeros((2, 2), dtype=np.float32))
+    venv.close()
+    assert obs.shape == (2, 18) and np.isfinite(rewards).all() and "state" in infos[0]
