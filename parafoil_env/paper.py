@@ -403,6 +403,17 @@ def figure_ndi(trajs, ndi, out):
     plt.close(fig)
 
     from baselines.ndi import VARIANTS
+    from parafoil_env.simulate import Trajectory
+
+    run = ndi["sat040"]                  # the paper's apparent |delta_a| <= 0.4
+    controls = np.column_stack([np.zeros_like(run["delta_a"]), run["delta_a"]])
+    model = ParafoilModel(delta_a_limit=0.4)
+    traj = Trajectory(t=run["t"], states=run["states"], controls=controls,
+                      outputs=model.outputs(run["states"], controls))
+    series = _canopy_series()
+    series.insert(2, ("psi_p (deg)", lambda tr: tr.t, lambda tr: deg(np.unwrap(tr["psi_p"]))))
+    _panels([traj], ["NDI, |delta_a| <= 0.4"], series, "Heading tracking with NDI, canopy (analogue of Fig. 14)",
+            out / "fig14_ndi_heading.png")
 
     fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
     cmd = ndi["sat040"]["command"]
