@@ -215,7 +215,7 @@ class ParafoilModel:
         named["height"] = -x[:, 2]
         named["joint_force"] = fc
         if single:
-            named = {k: (v[0] if v.ndim == 1 else v[0]) for k, v in named.items()}
+            named = {k: v[0] for k, v in named.items()}
         return named
 
     def mechanical_energy(self, state):
