@@ -158,6 +158,19 @@ def markdown(results, n_episodes):
     return "\n".join(lines) + "\n"
 
 
+def training_times(runs, env_ids, seeds):
+    """Markdown table of the training runs' steps and wall-clock (from each run's train_time.txt)."""
+    lines = ["| algorithm | task | seed | steps | wall-clock (min) |", "|---|---|---:|---:|---:|"]
+    for env_id in env_ids:
+        for algo in ("ppo", "sac"):
+            for seed in seeds:
+                f = Path(runs) / f"{algo}_{SHORT[env_id]}_seed{seed}" / "train_time.txt"
+                if f.exists():
+                    secs, _, _, steps = f.read_text().split()[:4]
+                    lines.append(f"| {algo.upper()} | {SHORT[env_id]} | {seed} | {steps} | {float(secs) / 60:.1f} |")
+    return "\n".join(lines) + "\n"
+
+
 def learning_curves(runs, env_ids, seeds, path):
     import csv
 
@@ -284,7 +297,9 @@ def main(argv=None):
     results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained)
     (args.out / "benchmark.json").write_text(json.dumps(results, indent=1, default=float))
     table = markdown(results, args.episodes)
-    (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{table}\nEvaluation time {time.time() - started:.0f} s.\n")
+    times = "" if args.pretrained else "\n## Training runs\n\n" + training_times(args.runs, args.env, args.seeds)
+    (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{table}\nEvaluation time {time.time() - started:.0f} s.\n"
+                                           + times)
     if not args.pretrained:
         learning_curves(args.runs, args.env, args.seeds, args.out / "learning_curves.png")
     trajectory_figure(args.env, args.runs, args.seeds, args.pretrained, args.out / "benchmark_trajectories.png")
