@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from parafoil_env.envs.core import DT, Simulator, validate_randomization
 from parafoil_env.envs.tasks import END_REASONS, RUNNING, TASKS
@@ -31,6 +32,18 @@ def check_actions(actions, n):
     if not np.isfinite(a).all():
         raise ValueError("action must be finite, got non-finite entries")
     return np.clip(a, -1.0, 1.0)
+
+
+@njit(cache=True)
+def _step_outcome(TERMS, w, CODE, t, t_max, REWARD, TERMINATED, TRUNCATED):
+    """Weighted reward, terminated (an end code) and truncated (time limit) per row."""
+    for i in range(TERMS.shape[0]):
+        r = 0.0
+        for j in range(TERMS.shape[1]):
+            r += TERMS[i, j] * w[j]
+        REWARD[i] = r
+        TERMINATED[i] = CODE[i] != RUNNING
+        TRUNCATED[i] = not TERMINATED[i] and t[i] >= t_max - 1e-9
 
 
 class Engine:
@@ -68,6 +81,9 @@ class Engine:
         self.CODE = np.zeros(n, dtype=np.int64)
         self.SUCCESS = np.zeros(n, dtype=np.bool_)
         self.commands = np.zeros((n, 2))
+        self._reward = np.zeros(n)
+        self._terminated = np.zeros(n, dtype=np.bool_)
+        self._truncated = np.zeros(n, dtype=np.bool_)
 
     @property
     def dt(self):
@@ -92,10 +108,9 @@ class Engine:
         self.task.pre_step(self.sim, self.TASK, rngs)
         self.sim.advance(self.commands, rngs)
         self._evaluate()
-        rewards = (self.TERMS * self._w).sum(axis=1)
-        terminated = self.CODE != RUNNING
-        truncated = ~terminated & (self.sim.t >= self.max_episode_seconds - 1e-9)
-        return rewards, terminated, truncated
+        _step_outcome(self.TERMS, self._w, self.CODE, self.sim.t, self.max_episode_seconds, self._reward,
+                      self._terminated, self._truncated)
+        return self._reward.copy(), self._terminated.copy(), self._truncated.copy()
 
     def observations(self):
         return self.OBS.astype(np.float32)
