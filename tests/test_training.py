@@ -69,3 +69,21 @@ def test_enjoy_renders_a_rollout(tmp_path):
 
     image = np.asarray(Image.open(tmp_path / "r.png"))
     assert image.ndim == 3 and image.std() > 0
+
+
+def test_ctrl_c_saves_a_checkpoint_and_returns(tmp_path, monkeypatch):
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    from agents import training
+
+    class Interrupt(BaseCallback):
+        def _on_step(self):
+            if self.num_timesteps >= 300:
+                raise KeyboardInterrupt
+            return True
+
+    monkeypatch.setattr(training, "_checkpoint_callback", lambda freq, directory: Interrupt())
+    run = train("sac", timesteps=2000, output=tmp_path / "run", progress_bar=False)
+    saved = list((run / "checkpoints").glob("rl_model_*_steps.zip"))
+    assert len(saved) == 1 and not (run / "final_model.zip").exists()
+    assert list((run / "checkpoints").glob("rl_model_vecnormalize_*_steps.pkl"))
