@@ -126,9 +126,11 @@ class LandingPolicy(_EnginePolicy):
         x, wind = sim.X[i], sim.W[i]
         target = task[:2]
         speed = math.hypot(wind[0], wind[1])
-        down = (wind[0] / speed, wind[1] / speed) if speed > 0.3 else (
-            (x[0] - target[0]) / max(math.hypot(x[0] - target[0], x[1] - target[1]), 1e-6),
-            (x[1] - target[1]) / max(math.hypot(x[0] - target[0], x[1] - target[1]), 1e-6))
+        if speed > 0.3:
+            down = (wind[0] / speed, wind[1] / speed)
+        else:                                             # no wind: final leg along the line of approach
+            away = max(math.hypot(x[0] - target[0], x[1] - target[1]), 1e-6)
+            down = ((x[0] - target[0]) / away, (x[1] - target[1]) / away)
         emp = (target[0] + self.final_leg_m * down[0], target[1] + self.final_leg_m * down[1])
         height = -x[2]
         # glide to the target plus the height the turn onto it costs

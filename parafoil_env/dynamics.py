@@ -129,14 +129,21 @@ def canopy_loads(vp, coeffs, P):
 
 
 @_inline
+def air_angles(vp):
+    """Airspeed, angle of attack and sideslip (rad) of a body-frame air velocity (Eqs. 18-19)."""
+    vel = math.sqrt(v3.dot(vp, vp))
+    beta = math.asin(min(1.0, max(-1.0, vp[1] / vel))) if vel > 0.0 else 0.0
+    return vel, math.atan2(vp[2], vp[0]), beta
+
+
+@_inline
 def canopy_coefficients(x, vp, ds, da, P, knots, coef, levels):
     """Eq. 17: tables in (alpha_p, delta_s), Table 2 derivatives; |delta_a| in the
     longitudinal terms so that left and right turns mirror (READING.md)."""
-    vel = math.sqrt(v3.dot(vp, vp))
+    vel, alpha, beta = air_angles(vp)
     if vel < 1e-12:
         return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    alpha = math.atan2(vp[2], vp[0])                         # Eq. 19
-    beta_deg = math.asin(min(1.0, max(-1.0, vp[1] / vel))) * RAD2DEG
+    beta_deg = beta * RAD2DEG
     cl0, cd0, cm0 = lookup(alpha, ds, knots, coef, levels)
     half_v = 0.5 / vel
     ph = x[12] * P[SPAN] * half_v
@@ -320,10 +327,8 @@ def outputs_batch(X, W, P, OUT):
     for i in range(X.shape[0]):
         x = X[i]
         tb, tp, _, _, vb, vp, _ = body_velocities(x, W[i], P[row(P, i)])
-        vpn = math.sqrt(v3.dot(vp, vp))
+        vpn, alpha, beta = air_angles(vp)
         vbn = math.sqrt(v3.dot(vb, vb))
-        alpha = math.atan2(vp[2], vp[0])
-        beta = math.asin(min(1.0, max(-1.0, vp[1] / vpn))) if vpn > 0.0 else 0.0
         phi, theta = x[6], x[7]
         sin_fpa = (math.cos(alpha) * math.cos(beta) * math.sin(theta)
                    - math.sin(beta) * math.sin(phi) * math.cos(theta)

@@ -49,12 +49,10 @@ def common_features(x, b, w, p, obs):
             for m in range(obs.shape[0]):
                 obs[m] = 0.0
             return NONFINITE
-    vp = dyn.body_velocities(x, w, p)[5]
-    vel = math.sqrt(vp[0] ** 2 + vp[1] ** 2 + vp[2] ** 2)
+    vel, alpha, beta = dyn.air_angles(dyn.body_velocities(x, w, p)[5])
     half_pi = 0.5 * math.pi
     vals = (x[6] / half_pi, x[7] / half_pi, x[12] / 2.0, x[13] / 2.0, x[14],
-            math.atan2(vp[2], vp[0]) / (0.25 * math.pi),
-            math.asin(min(1.0, max(-1.0, vp[1] / max(vel, 1e-9)))) / (math.pi / 12.0),
+            alpha / (0.25 * math.pi), beta / (math.pi / 12.0),
             (vel - 10.0) / 10.0, x[17] / 10.0, (x[3] - x[6]) / (0.25 * math.pi),
             (x[4] - x[7]) / (0.25 * math.pi), 2.0 * b[0] - 1.0, b[1] / DELTA_A_MAX)
     for m in range(N_COMMON):
