@@ -22,12 +22,12 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import trim_mean
 
-from agents.evaluation import CONDITIONS, TASK_OF_ID, RandomController, SB3Controller, evaluate
+from agents.evaluation import CONDITIONS, FRAME_SKIP, RandomController, SB3Controller, evaluate, make_eval_env
+from agents.training import run_name
 from baselines.policies import LandingPolicy, NDIHeadingPolicy, OrbitPolicy
+from parafoil_env.envs import ENV_IDS, task_for
 
 BASE_SEED = 100_000           # scenario seeds, disjoint from training and EvalCallback seeds
-SHORT = {"Parafoil9DOF-Heading-v0": "heading", "Parafoil9DOF-HeightLoss-v0": "heightloss",
-         "Parafoil9DOF-LandingZone-v0": "landingzone"}
 # the score each task is ranked by (lower is better) and the columns of its table
 PRIMARY = {"heading": "heading_rms_deg", "height_loss": "time_s", "landing_zone": "miss_m"}
 COLUMNS = {
@@ -39,7 +39,7 @@ COLUMNS = {
 
 
 def analytic_controllers(env_id):
-    task = TASK_OF_ID[env_id]
+    task = task_for(env_id).name
     out = {"random": lambda env: RandomController(env)}
     if task == "heading":
         out["NDI (paper)"] = lambda env: NDIHeadingPolicy(env, "paper")
@@ -53,18 +53,23 @@ def analytic_controllers(env_id):
 
 def reference_name(env_id):
     return {"heading": "NDI (best)", "height_loss": "orbit guidance + NDI",
-            "landing_zone": "T-approach guidance + NDI"}[TASK_OF_ID[env_id]]
+            "landing_zone": "T-approach guidance + NDI"}[task_for(env_id).name]
+
+
+def pretrained_path(algo, env_id):
+    """agents/pretrained/<algo>_<task> (add .zip for the model, .pkl for its normalisation)."""
+    return Path(__file__).parent / "pretrained" / f"{algo}_{task_for(env_id).short_name()}"
 
 
 def find_models(runs, algo, env_id, seeds, pretrained):
     """[(label, model zip, vecnormalize pkl)] of the trained agents to evaluate."""
     if pretrained:
-        base = Path(__file__).parent / "pretrained" / f"{algo}_{SHORT[env_id]}"
+        base = pretrained_path(algo, env_id)
         return [(f"{algo}-pretrained", base.with_suffix(".zip"), base.with_suffix(".pkl"))] \
             if base.with_suffix(".zip").exists() else []
     found = []
     for seed in seeds:
-        run = Path(runs) / f"{algo}_{SHORT[env_id]}_seed{seed}"
+        run = Path(runs) / run_name(algo, env_id, seed)
         for model, norm in (("best_model.zip", "best_vecnormalize.pkl"), ("final_model.zip", "vecnormalize.pkl")):
             if (run / model).exists() and (run / norm).exists():
                 found.append((f"{algo}-seed{seed}", run / model, run / norm))
@@ -75,7 +80,7 @@ def find_models(runs, algo, env_id, seeds, pretrained):
 def score(rows, key, task):
     """Per-episode scores, lower is better (failures of height loss count as the time limit)."""
     if task == "height_loss":
-        return np.array([r["time_s"] if r["success"] else 200.0 for r in rows])
+        return np.array([r["time_s"] if r["success"] else HEIGHT_LOSS_LIMIT_S for r in rows])
     return np.array([r[key] for r in rows], dtype=float)
 
 
@@ -108,10 +113,10 @@ def table_row(name, rows, task):
     return name, cells
 
 
-def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_skip=5):
+def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_skip=FRAME_SKIP):
     results = {}
     for env_id in env_ids:
-        task = TASK_OF_ID[env_id]
+        task = task_for(env_id).name
         for condition in conditions:
             key = f"{env_id}|{condition}"
             entry = results[key] = {"controllers": {}, "rl": {}}
@@ -136,14 +141,18 @@ def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_sk
     return results
 
 
+HEIGHT_LOSS_LIMIT_S = task_for("height_loss").max_episode_seconds
+
+
 def markdown(results, n_episodes):
     lines = [f"Each row: mean over {n_episodes} fixed scenarios (seeds {BASE_SEED}...). RL rows per training seed; "
              "the IQM line pools seeds x scenarios of the primary score (lower is better; height loss: time to "
-             "lose the height, failures counted as 200 s) with a 95% stratified-bootstrap interval, and "
+             f"lose the height, failures counted as {HEIGHT_LOSS_LIMIT_S:g} s) with a 95% stratified-bootstrap "
+             "interval, and "
              "P(beat) is the fraction of paired scenarios where RL scores better than the analytic reference.\n"]
     for key, entry in results.items():
         env_id, condition = key.split("|")
-        task = TASK_OF_ID[env_id]
+        task = task_for(env_id).name
         cols = COLUMNS[task]
         lines.append(f"\n### {env_id}, {condition}\n")
         lines.append("| controller | " + " | ".join(cols) + " |")
@@ -164,10 +173,11 @@ def training_times(runs, env_ids, seeds):
     for env_id in env_ids:
         for algo in ("ppo", "sac"):
             for seed in seeds:
-                f = Path(runs) / f"{algo}_{SHORT[env_id]}_seed{seed}" / "train_time.txt"
+                f = Path(runs) / run_name(algo, env_id, seed) / "train_time.txt"
                 if f.exists():
                     secs, _, _, steps = f.read_text().split()[:4]
-                    lines.append(f"| {algo.upper()} | {SHORT[env_id]} | {seed} | {steps} | {float(secs) / 60:.1f} |")
+                    lines.append(f"| {algo.upper()} | {task_for(env_id).short_name()} | {seed} | {steps} | "
+                                 f"{float(secs) / 60:.1f} |")
     return "\n".join(lines) + "\n"
 
 
@@ -180,7 +190,7 @@ def learning_curves(runs, env_ids, seeds, path):
     for row, env_id in enumerate(env_ids):
         for algo, color in (("ppo", "tab:blue"), ("sac", "tab:red")):
             for seed in seeds:
-                f = Path(runs) / f"{algo}_{SHORT[env_id]}_seed{seed}" / "progress.csv"
+                f = Path(runs) / run_name(algo, env_id, seed) / "progress.csv"
                 if not f.exists():
                     continue
                 with open(f) as fh:
@@ -193,7 +203,7 @@ def learning_curves(runs, env_ids, seeds, path):
                 label = algo.upper() if seed == seeds[0] else None
                 axes[row, 0].plot(steps, ret, color=color, alpha=0.7, label=label)
                 axes[row, 1].plot(wall, ret, color=color, alpha=0.7, label=label)
-        axes[row, 0].set_ylabel(f"{SHORT[env_id]}\neval return")
+        axes[row, 0].set_ylabel(f"{task_for(env_id).short_name()}\neval return")
         axes[row, 0].set_xlabel("environment steps")
         axes[row, 1].set_xlabel("wall-clock (min, 2-core machine)")
         for ax in axes[row]:
@@ -206,11 +216,9 @@ def learning_curves(runs, env_ids, seeds, path):
     plt.close(fig)
 
 
-def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=5):
+def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_SKIP):
     """Ground tracks (and heading for the heading task) of every controller on scenario 0."""
     import matplotlib.pyplot as plt
-
-    from agents.evaluation import make_eval_env
 
     fig, axes = plt.subplots(1, len(env_ids), figsize=(5.5 * len(env_ids), 5), squeeze=False)
     for ax, env_id in zip(axes[0], env_ids, strict=True):
@@ -228,15 +236,15 @@ def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=5):
                 action, _ = ctl.predict(obs)
                 obs, _, term, trunc, info = env.step(action)
                 if term[0] or trunc[0]:
-                    track.append(info["final_info"][0]["state"][:3])
+                    track.append(info["final_info"]["state"][0, :3])
                     break
                 track.append(info["state"][0, :3].copy())
             track = np.array(track)
             ax.plot(track[:, 1], track[:, 0], label=name, lw=1.0)
-        target = env.engine.TASK[0, :2] if TASK_OF_ID[env_id] != "heading" else None
+        target = env.unwrapped.engine.target(0)
         if target is not None:
             ax.plot(target[1], target[0], "k*", ms=12, label="target / zone centre")
-        ax.set_title(f"{SHORT[env_id]}, scenario {BASE_SEED}")
+        ax.set_title(f"{task_for(env_id).short_name()}, scenario {BASE_SEED}")
         ax.set_xlabel("east (m)")
         ax.set_ylabel("north (m)")
         ax.axis("equal")
@@ -254,16 +262,17 @@ def export_pretrained(results, runs, seeds):
     dest = Path(__file__).parent / "pretrained"
     dest.mkdir(exist_ok=True)
     for env_id in {k.split("|")[0] for k in results}:
-        task = TASK_OF_ID[env_id]
+        task = task_for(env_id).name
         nominal = results[f"{env_id}|nominal"]["controllers"]
         for algo in ("ppo", "sac"):
             models = find_models(runs, algo, env_id, seeds, False)
             if not models:
                 continue
             best = min(models, key=lambda m: np.mean(score(nominal[m[0]], PRIMARY[task], task)))
-            shutil.copy(best[1], dest / f"{algo}_{SHORT[env_id]}.zip")
-            shutil.copy(best[2], dest / f"{algo}_{SHORT[env_id]}.pkl")
-            (dest / f"{algo}_{SHORT[env_id]}.txt").write_text(f"from {best[1]} ({best[0]})\n")
+            base = pretrained_path(algo, env_id)
+            shutil.copy(best[1], base.with_suffix(".zip"))
+            shutil.copy(best[2], base.with_suffix(".pkl"))
+            base.with_suffix(".txt").write_text(f"from {best[1]} ({best[0]})\n")
 
 
 def main(argv=None):
@@ -276,7 +285,7 @@ def main(argv=None):
     parser.add_argument("--quick", action="store_true", help="tiny training and evaluation, end to end")
     parser.add_argument("--export-pretrained", action="store_true",
                         help="copy the best seed per task and algorithm to agents/pretrained/")
-    parser.add_argument("--env", nargs="+", default=list(TASK_OF_ID), help="environment ids")
+    parser.add_argument("--env", nargs="+", default=list(ENV_IDS.values()), help="environment ids")
     parser.add_argument("--conditions", nargs="+", default=list(CONDITIONS), choices=list(CONDITIONS))
     args = parser.parse_args(argv)
     import matplotlib
@@ -292,7 +301,7 @@ def main(argv=None):
         args.episodes = min(args.episodes, 4)
         for env_id in args.env:
             for algo, steps in (("ppo", 4096), ("sac", 600)):
-                train(algo, env_id, steps, 0, None, None, f"{args.runs}/{algo}_{SHORT[env_id]}_seed0",
+                train(algo, env_id, steps, 0, None, None, f"{args.runs}/{run_name(algo, env_id, 0)}",
                       progress_bar=False, checkpoint_freq=10**9)
     results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained)
     (args.out / "benchmark.json").write_text(json.dumps(results, indent=1, default=float))

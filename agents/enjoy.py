@@ -14,15 +14,15 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-import parafoil_env  # noqa: F401
-from agents.benchmark import SHORT
-from agents.evaluation import SB3Controller
+from agents.benchmark import pretrained_path
+from agents.evaluation import FRAME_SKIP, SB3Controller
+from parafoil_env.envs import ENV_IDS
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--algo", choices=["ppo", "sac"], required=True)
-    parser.add_argument("--env", default="Parafoil9DOF-Heading-v0", choices=list(SHORT))
+    parser.add_argument("--env", default="Parafoil9DOF-Heading-v0", choices=list(ENV_IDS.values()))
     parser.add_argument("--model", help="model .zip (default: agents/pretrained/<algo>_<task>.zip)")
     parser.add_argument("--vecnormalize", help="its VecNormalize .pkl (default: next to the model)")
     parser.add_argument("--seed", type=int, default=0)
@@ -33,12 +33,12 @@ def main(argv=None):
         norm = Path(args.vecnormalize) if args.vecnormalize else model.with_name(
             "best_vecnormalize.pkl" if model.name.startswith("best") else "vecnormalize.pkl")
     else:
-        model = Path(__file__).parent / "pretrained" / f"{args.algo}_{SHORT[args.env]}.zip"
+        model = pretrained_path(args.algo, args.env).with_suffix(".zip")
         norm = model.with_suffix(".pkl")
     if not model.exists():
         parser.error(f"no model at {model}; train one with python train.py --algo {args.algo} --env {args.env}")
     agent = SB3Controller(args.algo, model, norm)
-    env = gym.make(args.env, render_mode="rgb_array", frame_skip=5)
+    env = gym.make(args.env, render_mode="rgb_array", frame_skip=FRAME_SKIP)
     if args.out.suffix == ".mp4":
         env = gym.wrappers.RecordVideo(env, str(args.out.parent), name_prefix=args.out.stem, disable_logger=True,
                                        episode_trigger=lambda k: True)

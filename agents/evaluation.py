@@ -11,22 +11,24 @@ from __future__ import annotations
 import math
 import pickle
 
+import gymnasium as gym
 import numpy as np
 
 import parafoil_env  # noqa: F401  (registers the ids)
-from parafoil_env.envs.env import ParafoilVectorEnv
+from parafoil_env.envs.tasks import task_for
+from parafoil_env.envs.tasks.heading import step_response
 
-TASK_OF_ID = {"Parafoil9DOF-Heading-v0": "heading", "Parafoil9DOF-HeightLoss-v0": "height_loss",
-              "Parafoil9DOF-LandingZone-v0": "landing_zone"}
+FRAME_SKIP = 5        # evaluation, benchmark and enjoy act at 10 Hz, as the agents are trained (hyperparams/)
 CONDITIONS = {
     "nominal": {},
     "wind+turbulence": {"wind_speed": (0.0, 5.0), "turbulence_w20": 6.0},
 }
 
 
-def make_eval_env(env_id, n, condition, frame_skip=5):
-    kwargs = {"frame_skip": frame_skip, **CONDITIONS[condition]}
-    return ParafoilVectorEnv(TASK_OF_ID[env_id], num_envs=n, **kwargs)
+def make_eval_env(env_id, n, condition, frame_skip=FRAME_SKIP):
+    """The native vector env (same-step autoreset) of one benchmark condition."""
+    return gym.make_vec(env_id, num_envs=n, autoreset_mode="SAME_STEP", frame_skip=frame_skip,
+                        **CONDITIONS[condition])
 
 
 class SB3Controller:
@@ -74,7 +76,8 @@ def run_episodes(env, controller, base_seed, max_steps=None):
             if key in info:
                 series[key].append(np.where(keep[:, None] if info[key].ndim > 1 else keep, info[key], np.nan))
         for i in np.flatnonzero((term | trunc) & active):
-            finals[i] = info["final_info"][i]
+            finals[i] = {k: v[i] for k, v in info["final_info"].items()
+                         if not k.startswith("_") and info["final_info"][f"_{k}"][i]}
             done[i] = True
         steps += 1
         if max_steps is not None and steps >= max_steps:
@@ -93,20 +96,11 @@ def heading_metrics(series, dt, band_deg=5.0):
         valid = ~np.isnan(err[:, i])
         e, c, b = err[valid, i], cmd[valid, i], brakes[valid, i]
         jumps = np.flatnonzero(np.abs(np.diff(c)) > 1e-9) + 1      # the command changed
-        settles, overshoots = [], []
-        for k, start in enumerate(jumps):
-            stop = jumps[k + 1] if k + 1 < jumps.size else e.size
-            seg = e[start:stop]
-            outside = np.flatnonzero(np.abs(seg) > band_deg)
-            if outside.size and outside[-1] == seg.size - 1:
-                settles.append(math.nan)
-            else:
-                settles.append((outside[-1] + 1) * dt if outside.size else 0.0)
-            sign = np.sign(seg[0]) or 1.0
-            overshoots.append(max(0.0, float(np.max(-sign * seg))))
+        settles, overshoots = step_response(e, jumps, dt, band_deg)
+        settled = [s for s in settles if math.isfinite(s)]
         out.append({"heading_rms_deg": float(np.sqrt(np.mean(e ** 2))),
-                    "settling_s": float(np.nanmean(settles)) if settles and not np.all(np.isnan(settles)) else math.nan,
-                    "unsettled_steps": int(np.sum(np.isnan(settles))),
+                    "settling_s": float(np.mean(settled)) if settled else math.nan,
+                    "unsettled_steps": len(settles) - len(settled),
                     "overshoot_deg": float(np.mean(overshoots)) if overshoots else 0.0,
                     "mean_abs_delta_a": float(np.mean(np.abs(b[:, 1]))),
                     "brake_travel": float(np.sum(np.abs(np.diff(b[:, 0]))) + np.sum(np.abs(np.diff(b[:, 1]))))})
@@ -124,25 +118,19 @@ def landing_metrics(finals):
              "touchdown": f.get("end_reason") == "touchdown"} for f in finals]
 
 
-def evaluate(env_id, make_controller, condition, n_episodes, base_seed, frame_skip=5):
+EPISODE_METRICS = {"height_loss": height_loss_metrics, "landing_zone": landing_metrics}
+
+
+def evaluate(env_id, make_controller, condition, n_episodes, base_seed, frame_skip=FRAME_SKIP):
     """Per-episode metrics of one controller on `n_episodes` fixed scenarios."""
     env = make_eval_env(env_id, n_episodes, condition, frame_skip)
     controller = make_controller(env)
     series, finals, returns = run_episodes(env, controller, base_seed)
-    task = TASK_OF_ID[env_id]
+    task = task_for(env_id).name
     if task == "heading":
-        rows = heading_metrics(series, env.engine.dt)
-    elif task == "height_loss":
-        rows = height_loss_metrics(finals)
+        rows = heading_metrics(series, env.unwrapped.engine.dt)
     else:
-        rows = landing_metrics(finals)
+        rows = EPISODE_METRICS[task](finals)
     for row, ret in zip(rows, returns, strict=True):
         row["return"] = float(ret)
     return rows
-
-
-def summary_stats(values):
-    values = np.asarray(values, dtype=float)
-    values = values[np.isfinite(values)]
-    return float(np.mean(values)) if values.size else math.nan
-

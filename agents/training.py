@@ -32,6 +32,13 @@ def algorithms():
     return {"ppo": PPO, "sac": SAC}
 
 
+def run_name(algo, env_id, seed):
+    """The run directory's name, `<algo>_<task>_seed<k>` ("ppo_heightloss_seed0")."""
+    from parafoil_env.envs import task_for
+
+    return f"{algo}_{task_for(env_id).short_name()}_seed{seed}"
+
+
 def load_hyperparams(algo, env_id, path=None):
     """The hyperparameter entry of `env_id` in `path` (default agents/hyperparams/<algo>.yml)."""
     from parafoil_env.envs import ENV_IDS
@@ -144,8 +151,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     n_eval = int(entry.get("n_eval_episodes", 8))
     algo_kwargs = {k: v for k, v in entry.items() if k not in RUN_KEYS}
     policy = algo_kwargs.pop("policy", "MlpPolicy")
-    short = env_id.split("-")[1].lower()
-    run = Path(output or f"runs/{algo}_{short}_seed{seed}")
+    run = Path(output or f"runs/{run_name(algo, env_id, seed)}")
     run.mkdir(parents=True, exist_ok=True)
     (run / "config.yml").write_text(yaml.safe_dump({"algo": algo, "env_id": env_id, "seed": seed, "n_envs": n_envs,
                                                     "timesteps": total, "hyperparameters": entry}))

@@ -20,7 +20,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from parafoil_env.envs.tasks import wrap
+from parafoil_env.dynamics import wrap_angle
+from parafoil_env.envs.tasks.heading import step_response
+from parafoil_env.model import DT
 
 ROW_RP = 5      # dr_p in X = [dOmega_b (3), dOmega_p (3), dVc (3), Fc (3)]
 
@@ -80,14 +82,14 @@ def invert_yaw_acceleration(model, state, delta_s, rp_dot, wind=None):
 def yaw_rate_command(state, psi_cmd, omega_psi):
     """Eqs. 28-29: r_cmd from the heading error (wrapped to +/-180 deg)."""
     phi, theta, q = state[6], state[7], state[13]
-    psi_dot = omega_psi * wrap(psi_cmd - state[8])
+    psi_dot = omega_psi * wrap_angle(psi_cmd - state[8])
     return (psi_dot - q * math.sin(phi) / math.cos(theta)) * math.cos(theta) / math.cos(phi)
 
 
 class NDIController:
     """The two-loop NDI law with an actuator model; call once per 50 Hz step."""
 
-    def __init__(self, model, variant="paper", delta_s=0.0, dt=0.02):
+    def __init__(self, model, variant="paper", delta_s=0.0, dt=DT):
         self.model = model
         self.variant = VARIANTS[variant] if isinstance(variant, str) else variant
         self.delta_s = float(delta_s)
@@ -107,7 +109,6 @@ class NDIController:
             r_cmd = yaw_rate_command(state, psi_cmd, v.omega_psi)
         if v.yaw_rate_limit is not None:
             r_cmd = min(max(r_cmd, -v.yaw_rate_limit), v.yaw_rate_limit)
-        self.r_cmd = r_cmd
         demand = invert_yaw_acceleration(self.model, state, self.delta_s, v.omega_r * (r_cmd - state[14]), wind)
         self.demand = demand
         target = demand
@@ -121,7 +122,7 @@ class NDIController:
         return target
 
 
-def run_heading(model, variant, x0, psi_cmd, duration, r_cmd=None, dt=0.02):
+def run_heading(model, variant, x0, psi_cmd, duration, r_cmd=None, dt=DT):
     """Closed-loop run of the NDI law on the model (50 Hz): heading commands psi_cmd(t)
     or, for the inner loop alone, yaw-rate commands r_cmd(t). Stops at a diverged state
     (non-finite, or pitch beyond 80 deg). The model's `delta_a_limit` must admit the
@@ -150,19 +151,7 @@ def run_heading(model, variant, x0, psi_cmd, duration, r_cmd=None, dt=0.02):
 
 
 def step_metrics(t, heading_error_deg, step_times, band_deg=5.0):
-    """Settling time (to within `band_deg` for good) and overshoot after each heading step."""
-    settle, overshoot = [], []
-    ends = list(step_times[1:]) + [t[-1] + 1e-9]
-    for t0, t1 in zip(step_times, ends, strict=True):
-        w = (t >= t0) & (t < t1)
-        e = heading_error_deg[w]
-        if e.size == 0:
-            settle.append(math.inf)
-            overshoot.append(math.nan)
-            continue
-        outside = np.flatnonzero(np.abs(e) > band_deg)
-        settle.append(0.0 if outside.size == 0 else
-                      (t[w][outside[-1]] - t0 + (t[1] - t[0]) if outside[-1] < e.size - 1 else math.inf))
-        first = np.sign(e[0]) if e[0] != 0 else 1.0
-        overshoot.append(max(0.0, float(np.max(-first * e))))
-    return settle, overshoot
+    """Settling time and overshoot after each heading step of a `run_heading` run
+    (`step_response` of the heading task, the one rule for both)."""
+    t = np.asarray(t)
+    return step_response(heading_error_deg, np.searchsorted(t, step_times), t[1] - t[0], band_deg)

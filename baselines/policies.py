@@ -4,8 +4,9 @@ Each policy acts through the environments' action space, so that one evaluation
 loop serves NDI, PPO and SAC. NDI inverts the model, so the policies read the
 physical state, the brakes, the wind and the task's command or target from the
 environment they are bound to (the same values the env's `info` carries:
-`state`, `brakes`, `wind`, `heading_command_deg`) rather than from the scaled
-observation. Bind a policy to a scalar env, a native vector env or the SB3 adapter.
+`state`, `brakes`, `wind`, and the task's named variables and metrics through
+`engine.task_var` and `engine.metric`) rather than from the scaled observation.
+Bind a policy to a scalar env, a native vector env or the SB3 adapter.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import math
 import numpy as np
 
 from baselines.ndi import NDIController
-from parafoil_env.model import DELTA_A_MAX, ParafoilModel
+from parafoil_env.model import DELTA_A_MAX
 
 
 def _engine(env):
@@ -32,7 +33,7 @@ class _EnginePolicy:
 
     def __init__(self, env, variant="best"):
         self.engine = _engine(env)
-        model = ParafoilModel(self.engine.sim.params)
+        model = self.engine.sim.model
         self.controllers = [NDIController(model, variant, dt=self.engine.dt) for _ in range(self.engine.n)]
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
@@ -57,7 +58,8 @@ class NDIHeadingPolicy(_EnginePolicy):
     actuator; the environments saturate and rate-limit it anyway)."""
 
     def controls(self, i, ctl):
-        return 0.0, ctl.command(self.engine.sim.X[i], psi_cmd=self.engine.TASK[i, 0], wind=self.engine.sim.W[i])
+        e = self.engine
+        return 0.0, ctl.command(e.sim.X[i], psi_cmd=e.task_var("command_rad")[i], wind=e.sim.W[i])
 
 
 def orbit_heading(x, centre, radius, gain):
@@ -80,8 +82,8 @@ class OrbitPolicy(_EnginePolicy):
             ctl.delta_s = delta_s
 
     def controls(self, i, ctl):
-        x, task = self.engine.sim.X[i], self.engine.TASK[i]
-        psi = orbit_heading(x, task[:2], self.radius_m, self.gain)
+        x = self.engine.sim.X[i]
+        psi = orbit_heading(x, self.engine.target(i), self.radius_m, self.gain)
         return self.delta_s, ctl.command(x, psi_cmd=psi, wind=self.engine.sim.W[i])
 
 
@@ -119,12 +121,12 @@ class LandingPolicy(_EnginePolicy):
         return dist * self.sink / max(ground, 1.0)
 
     def controls(self, i, ctl):
-        sim, task = self.engine.sim, self.engine.TASK[i]
+        sim = self.engine.sim
         if sim.t[i] < self._last_t[i]:                    # a new episode
             self.phase[i] = self.HOMING
         self._last_t[i] = sim.t[i]
         x, wind = sim.X[i], sim.W[i]
-        target = task[:2]
+        target = self.engine.target(i)
         speed = math.hypot(wind[0], wind[1])
         if speed > 0.3:
             down = (wind[0] / speed, wind[1] / speed)
@@ -146,7 +148,7 @@ class LandingPolicy(_EnginePolicy):
             psi = orbit_heading(x, emp, self.loiter_radius_m, 0.05)
         else:
             psi = math.atan2(emp[1] - x[1], emp[0] - x[0])
-        payload_height = self.engine.METRICS[i, 1]
+        payload_height = self.engine.metric("payload_height_m")[i]
         delta_s = 1.0 if payload_height <= self.flare_height_m else 0.0
         ctl.delta_s = delta_s
         return delta_s, ctl.command(x, psi_cmd=psi, wind=wind)

@@ -47,7 +47,7 @@ def main():
     out, fc = np.empty_like(x1), np.empty((1, 3))
 
     def kernel():
-        dyn.rk4_batch(x1, stages, wind, 0.02, model._P_rows, model._knots, model._coef, model._levels, out, fc)
+        dyn.rk4_batch(x1, stages, wind, 0.02, model.packed[None, :], *model.tables, out, fc)
 
     for label, fn, n in (("compiled kernel (rk4_batch)", kernel, 1),
                          ("ParafoilModel.step", lambda: model.step(glide.state, (0.0, 0.1)), 1)):

@@ -9,7 +9,7 @@ import math
 
 from baselines.ndi import NDIVariant, run_heading
 from parafoil_env import ParafoilModel, find_trim
-from parafoil_env.paper import FIG14_DURATION, _heading_command, ndi_metrics
+from reports.paper import FIG14_DURATION, fig14_command, ndi_metrics
 
 
 def main():
@@ -21,7 +21,7 @@ def main():
     bandwidths = ((5.0, 2.0), (1.5, 0.6), (2.0, 0.8), (3.0, 0.8), (3.0, 1.0), (5.0, 1.0))
     for cap, (w_r, w_psi) in itertools.product((None, 12, 14, 15, 16), bandwidths):
         variant = NDIVariant("grid", 0.24, 0.24, None if cap is None else math.radians(cap), w_r, w_psi)
-        m = ndi_metrics(run_heading(model, variant, x0, _heading_command, FIG14_DURATION))
+        m = ndi_metrics(run_heading(model, variant, x0, fig14_command, FIG14_DURATION))
         print(f"| {cap or '-'} | {w_r} | {w_psi} | {m['heading_rms_deg']:.2f} | {max(m['settling_s']):.1f} | "
               f"{max(m['overshoot_deg']):.1f} | {m['saturation_fraction']:.2f} |")
 

@@ -238,6 +238,12 @@ def solve_eq4(tb, tp, b1, b2, b3, b4, P):
     return dob, dop, dvc, fc
 
 
+@njit(cache=True, error_model="numpy")
+def wrap_angle(a):
+    """Angle to [-pi, pi)."""
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
 @_inline
 def row(P, i):
     """Parameter row of state i: shared (one row) or per state."""

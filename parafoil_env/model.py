@@ -17,6 +17,7 @@ STATE_NAMES = ("xc", "yc", "zc", "phi_b", "theta_b", "psi_b", "phi_p", "theta_p"
 STATE_INDEX = {name: i for i, name in enumerate(STATE_NAMES)}
 N_STATE = 18
 DELTA_A_MAX = 0.24
+DT = 0.02               # the 50 Hz step of the paper's simulations: RK4, controllers, environments
 # the batched RK4 step runs on all cores from this many states up
 _PARALLEL_FROM = 32
 _STILL_AIR = np.zeros((1, 3))
@@ -71,6 +72,18 @@ class ParafoilModel:
     def __repr__(self):
         return f"ParafoilModel(rigging_deg={self.params.rigging_deg:.3g})"
 
+    @property
+    def packed(self):
+        """The parameter vector the compiled kernels read (`dynamics.pack` of `params`), read-only."""
+        view = self._P.view()
+        view.flags.writeable = False
+        return view
+
+    @property
+    def tables(self):
+        """(knots, coef, levels): the longitudinal tables as the compiled kernels read them."""
+        return self._knots, self._coef, self._levels
+
     def with_params(self, **changes):
         """A model with some parameters changed, sharing the (unchanged) tables; for
         continuation in parameters such as the rigging angle (`rigging_rad`)."""
@@ -105,7 +118,7 @@ class ParafoilModel:
         dyn.derivative_batch(x, u, w, self._P_rows, self._knots, self._coef, self._levels, xdot, fc)
         return (xdot[0], fc[0]) if single else (xdot, fc)
 
-    def step(self, state, controls, dt=0.02, wind=None, stage_controls=None):
+    def step(self, state, controls, dt=DT, wind=None, stage_controls=None):
         """One RK4 step of `dt` seconds: (next_state, joint_force at the start).
 
         Controls are held over the step unless `stage_controls` (N, 3, 2) gives

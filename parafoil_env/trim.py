@@ -91,8 +91,8 @@ class _Slice:
         return f[_QP]
 
 
-def _polish(model, x, controls):
-    """Newton on (theta_b, theta_p, uc, wc) against (qb, qp, uc, wc)_dot."""
+def polish_trim(model, x, controls):
+    """A trim from a nearby state: Newton on (theta_b, theta_p, uc, wc) against (qb, qp, uc, wc)_dot."""
     def eqs(z):
         y = x.copy()
         y[4], y[7], y[15], y[17] = z
@@ -138,6 +138,6 @@ def find_trim(model, delta_s=0.0, alpha_range_deg=(-5.0, 80.0), step_deg=0.25):
         alpha = brentq(lambda a, z0=z0: sl.pitch_residual(a, sl.solve(a, z0)), alphas[i],
                        alphas[i + 1], xtol=1e-14)
         z = sl.solve(alpha, z0)
-        x = _polish(model, sl.state(alpha, z), (delta_s, 0.0))
+        x = polish_trim(model, sl.state(alpha, z), (delta_s, 0.0))
         trims.append(make_trim(model, x, (delta_s, 0.0)))
     return trims

@@ -11,6 +11,7 @@ import pytest
 import parafoil_env  # noqa: F401  (registers the ids)
 from parafoil_env.envs import ENV_IDS
 from parafoil_env.envs.core import Simulator
+from parafoil_env.envs.env import ParafoilVectorEnv
 from parafoil_env.wind import dryden_scales, dryden_step
 
 IDS = list(ENV_IDS.values())
@@ -55,8 +56,8 @@ def test_same_seed_same_rollout_other_seed_differs(env_id):
 def test_vector_env_equals_scalar_envs_through_autoreset(env_id):
     n, steps = 3, 260
     kw = {"max_episode_seconds": 2.0, "turbulence_w20": 4.0}
-    vec = gym.make_vec(env_id, num_envs=n, **kw)
-    assert type(vec).__name__ == "ParafoilVectorEnv"
+    vec = gym.make_vec(env_id, num_envs=n, autoreset_mode="SAME_STEP", **kw)
+    assert isinstance(vec, ParafoilVectorEnv)
     scalars = [gym.make(env_id, **kw) for _ in range(n)]
     actions = np.random.default_rng(1).uniform(-1, 1, (steps, n, 2)).astype(np.float32)
     v_obs, _ = vec.reset(seed=20)

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from parafoil_env import paper
+from reports import paper
 
 KEY_ROWS = [
     "height lost in the first 25 s (m)", "range covered in the first 25 s (m)",

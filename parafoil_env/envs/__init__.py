@@ -2,21 +2,20 @@
 
 from gymnasium.envs.registration import register, registry
 
-from parafoil_env.envs.tasks import TASKS
-
-ENV_IDS = {"heading": "Parafoil9DOF-Heading-v0", "height_loss": "Parafoil9DOF-HeightLoss-v0",
-           "landing_zone": "Parafoil9DOF-LandingZone-v0"}
-_CLASSES = {"heading": "HeadingEnv", "height_loss": "HeightLossEnv", "landing_zone": "LandingZoneEnv"}
+from parafoil_env.envs.tasks import ENV_IDS, TASKS, task_for
 
 
 def register_envs():
-    """Register the three tasks (50 Hz steps; max_episode_steps at frame_skip 1)."""
-    for task, env_id in ENV_IDS.items():
-        if env_id in registry:
+    """Register the three tasks. The time limit is the env's own (`max_episode_seconds`,
+    the same at every frame skip), so the registry holds no step count; `env.spec`
+    of a made env reports its limit in steps."""
+    for task in TASKS.values():
+        if task.env_id in registry:
             continue
-        register(id=env_id, entry_point=f"parafoil_env.envs.env:{_CLASSES[task]}",
-                 vector_entry_point=f"parafoil_env.envs.env:{task}_vector_env",
-                 max_episode_steps=int(round(TASKS[task].max_episode_seconds / 0.02)))
+        register(id=task.env_id, entry_point=f"parafoil_env.envs.env:{task.env_class()}",
+                 vector_entry_point=f"parafoil_env.envs.env:{task.vector_env_class()}")
 
 
 register_envs()
+
+__all__ = ["ENV_IDS", "TASKS", "task_for", "register_envs"]

@@ -10,42 +10,42 @@ A scalar environment is a Simulator with N = 1, so both run the same code.
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import numpy as np
 from numba import njit
 
 from parafoil_env import dynamics as dyn
-from parafoil_env import tables
-from parafoil_env.model import DELTA_A_MAX, ParafoilModel
-from parafoil_env.params import ParafoilParams
-from parafoil_env.trim import _polish, find_trim
+from parafoil_env.model import DELTA_A_MAX, DT, ParafoilModel
+from parafoil_env.trim import find_trim, polish_trim
 from parafoil_env.wind import N_TURB, dryden_step
 
-DT = 0.02                      # one 50 Hz frame
 RANDOMIZABLE = ("payload_mass", "rigging_deg", "lift_scale", "drag_scale")
 
 
-@lru_cache(maxsize=32)
-def glide_trim(params: ParafoilParams) -> np.ndarray:
-    """The zero-brake steady glide of `params` (pre-stall branch), heading north, at h = 0."""
-    model = ParafoilModel(params)
-    trims = find_trim(model, 0.0)
-    stable = [t for t in trims if t.stable] or trims
-    if not stable:
-        raise ValueError(f"no steady zero-brake glide for {params!r}")
-    x = stable[0].state.copy()
-    x[2] = 0.0
+def glide_trim(model: ParafoilModel) -> np.ndarray:
+    """The zero-brake steady glide of `model` (pre-stall branch), heading north, at h = 0
+    (cached by parameter set)."""
+    x = _GLIDES.get(model.params)
+    if x is None:
+        trims = find_trim(model, 0.0)
+        stable = [t for t in trims if t.stable] or trims
+        if not stable:
+            raise ValueError(f"no steady zero-brake glide for {model.params!r}")
+        x = stable[0].state.copy()
+        x[2] = 0.0
+        _GLIDES[model.params] = x
     return x
 
 
-def trim_near(params, guess):
+_GLIDES: dict = {}
+
+
+def trim_near(model, guess):
     """Newton from a nearby trim (domain randomisation: cheap per reset)."""
-    model = ParafoilModel(params)
-    x = _polish(model, guess, (0.0, 0.0))
+    x = polish_trim(model, guess, (0.0, 0.0))
     f, _ = model.derivatives(x, (0.0, 0.0))
     if np.abs(f[3:]).max() > 1e-8:
-        x = glide_trim(params)
+        x = glide_trim(model)
     return x
 
 
@@ -60,8 +60,9 @@ def rotate_heading(x, psi):
 
 
 @njit(cache=True, error_model="numpy")
-def advance(X, B, CMD, W, TS, NOISE, W20, rates, frames, P, knots, coef, levels, FC):
-    """Hold the brake commands CMD (N, 2) for `frames` frames of DT seconds.
+def advance(X, B, CMD, W, TS, NOISE, W20, rates, frames, P, knots, coef, levels, FC, ACTIVE):
+    """Hold the brake commands CMD (N, 2) for `frames` frames of DT seconds, in the rows
+    where ACTIVE (N,) is True (the others are left as they are).
 
     Per frame: brakes B move toward CMD at `rates` (per second; <= 0: no limit),
     turbulence TS (N, 5) is stepped with NOISE (N, frames, 3), the state X takes
@@ -74,6 +75,8 @@ def advance(X, B, CMD, W, TS, NOISE, W20, rates, frames, P, knots, coef, levels,
     u = np.empty((3, 2))
     wind = np.empty(3)
     for i in range(X.shape[0]):
+        if not ACTIVE[i]:
+            continue
         p = P[dyn.row(P, i)]
         for f in range(frames):
             for j in range(2):
@@ -101,24 +104,25 @@ def advance(X, B, CMD, W, TS, NOISE, W20, rates, frames, P, knots, coef, levels,
 
 
 class Simulator:
-    """N parafoils with actuators and wind; parameters shared or per row."""
+    """N parafoils with actuators and wind; parameters shared or per row.
+
+    Parameters reach the kernel by one road: a `ParafoilModel` (the shared one, or
+    per row a `with_params` copy sharing its tables) and its packed vector in row i of P."""
 
     def __init__(self, n, params=None, frame_skip=1, brake_rate=1.0, turbulence_w20=0.0):
-        if not (isinstance(frame_skip, (int, np.integer)) and frame_skip >= 1):
-            raise ValueError(f"frame_skip must be a positive integer, got {frame_skip!r}")
         if brake_rate is not None and not (math.isfinite(brake_rate) and brake_rate > 0):
             raise ValueError(f"brake_rate must be a positive number per second or None, got {brake_rate!r}")
         if not (math.isfinite(turbulence_w20) and turbulence_w20 >= 0):
             raise ValueError(f"turbulence_w20 must be a non-negative wind speed in m/s, got {turbulence_w20!r}")
         self.n = n
-        self.params = ParafoilParams.paper() if params is None else params
-        self.frame_skip = int(frame_skip)
+        self.model = ParafoilModel(params)
+        self.params = self.model.params
+        self.set_frame_skip(frame_skip)
         # full travel in 1 / brake_rate seconds: delta_s 0 -> 1, delta_a 0 -> 0.24
         self.rates = np.array([-1.0, -1.0]) if brake_rate is None else np.array([1.0, DELTA_A_MAX]) * brake_rate
         self.turbulence_w20 = float(turbulence_w20)
-        self.knots, self.coef, self.levels = tables.build(self.params)
-        self.P = np.repeat(dyn.pack(self.params)[None, :], n, axis=0)
-        self.row_params = [self.params] * n
+        self.P = np.repeat(self.model.packed[None, :], n, axis=0)
+        self.row_models = [self.model] * n
         self.X = np.zeros((n, 18))
         self.B = np.zeros((n, 2))
         self.W = np.zeros((n, 3))
@@ -126,35 +130,45 @@ class Simulator:
         self.W20 = np.full(n, self.turbulence_w20)
         self.FC = np.zeros((n, 3))
         self.t = np.zeros(n)
-        self._no_noise = np.zeros((n, self.frame_skip, 3))
+        self._all_rows = np.ones(n, dtype=bool)
 
-    def set_row_params(self, i, params):
-        self.P[i] = dyn.pack(params)
-        self.row_params[i] = params
+    def set_frame_skip(self, frame_skip):
+        """Hold each action for `frame_skip` 50 Hz frames (a positive integer)."""
+        if not (isinstance(frame_skip, (int, np.integer)) and not isinstance(frame_skip, bool) and frame_skip >= 1):
+            raise ValueError(f"frame_skip must be a positive integer, got {frame_skip!r}")
+        self.frame_skip = int(frame_skip)
+        self._no_noise = np.zeros((self.n, self.frame_skip, 3))
 
-    def advance(self, commands, rngs=None):
-        """Hold brake commands (N, 2) = (delta_s, delta_a) for frame_skip frames."""
+    def advance(self, commands, rngs=None, active=None):
+        """Hold brake commands (N, 2) = (delta_s, delta_a) for frame_skip frames, in the rows
+        where the mask `active` is True (default: all); turbulence draws from `rngs`."""
+        mask = self._all_rows if active is None else active
         if self.turbulence_w20 > 0.0:
-            noise = np.stack([rng.standard_normal((self.frame_skip, 3)) for rng in rngs])
+            noise = np.stack([rng.standard_normal((self.frame_skip, 3)) if a else self._no_noise[0]
+                              for rng, a in zip(rngs, mask, strict=True)])
         else:
             noise = self._no_noise
         advance(self.X, self.B, commands, self.W, self.TS, noise, self.W20, self.rates, self.frame_skip,
-                self.P, self.knots, self.coef, self.levels, self.FC)
-        self.t += self.frame_skip * DT
+                self.P, *self.model.tables, self.FC, mask)
+        if active is None:
+            self.t += self.frame_skip * DT
+        else:
+            self.t[active] += self.frame_skip * DT
 
     def reset_row(self, i, rng, height, heading, position=(0.0, 0.0), wind=(0.0, 0.0, 0.0),
                   randomization=None):
         """Zero-brake trimmed glide at `height`, `heading` (rad), `position` (north, east)."""
-        params = self.params
+        model = self.model
         if randomization:
             draws = {k: rng.uniform(*randomization[k]) for k in RANDOMIZABLE if k in randomization}
             rig = draws.pop("rigging_deg", None)
-            params = params.replace(**draws, **({} if rig is None else {"rigging_rad": math.radians(rig)}))
-            x = trim_near(params, glide_trim(self.params))
+            model = model.with_params(**draws, **({} if rig is None else {"rigging_rad": math.radians(rig)}))
+            x = trim_near(model, glide_trim(self.model))
         else:
-            x = glide_trim(params)
-        if params is not self.row_params[i]:
-            self.set_row_params(i, params)
+            x = glide_trim(model)
+        if model is not self.row_models[i]:
+            self.row_models[i] = model
+            self.P[i] = model.packed
         x = rotate_heading(x, heading)
         x[0], x[1], x[2] = position[0], position[1], -height
         x[15:18] += wind                      # the trim is air-relative; ground velocity adds the wind
@@ -163,6 +177,7 @@ class Simulator:
         self.B[i] = 0.0
         self.TS[i] = 0.0
         self.t[i] = 0.0
+        self.FC[i] = model.derivatives(x, (0.0, 0.0), wind=self.W[i])[1]
 
 
 def validate_randomization(randomization):

@@ -1,7 +1,8 @@
 """One task on a batch of parafoils: actions in, observations, rewards and infos out.
 
 Shared by the scalar environment (N = 1), the Gymnasium vector environment and
-the Stable-Baselines3 adapter, so that all three step the same code.
+the Stable-Baselines3 adapter, so that all three step the same code and share one
+time limit (`max_episode_seconds`, optionally capped by `max_episode_steps`).
 """
 
 from __future__ import annotations
@@ -11,11 +12,11 @@ import math
 import numpy as np
 from numba import njit
 
-from parafoil_env.envs.core import DT, Simulator, validate_randomization
-from parafoil_env.envs.tasks import END_REASONS, RUNNING, TASKS
-from parafoil_env.model import DELTA_A_MAX
+from parafoil_env.envs.core import Simulator, validate_randomization
+from parafoil_env.envs.tasks import END_REASONS, RUNNING, task_for
+from parafoil_env.model import DELTA_A_MAX, DT
 
-DEFAULT_WIND = {"heading": (0.0, 0.0), "height_loss": (0.0, 0.0), "landing_zone": (0.0, 5.0)}
+_TIME_EPS = 1e-9
 
 
 def check_actions(actions, n):
@@ -34,6 +35,25 @@ def check_actions(actions, n):
     return np.clip(a, -1.0, 1.0)
 
 
+def _positive_seconds(value):
+    try:
+        seconds = float(value)
+    except (TypeError, ValueError):
+        seconds = math.nan
+    if isinstance(value, bool) or not (math.isfinite(seconds) and seconds > 0):
+        raise ValueError(f"max_episode_seconds must be a positive number of seconds, got {value!r}")
+    return seconds
+
+
+def _step_cap(value):
+    """max_episode_steps: None or -1 (no cap, as in gymnasium.make) or a positive integer."""
+    if value is None or (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value == -1):
+        return None
+    if not (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= 1):
+        raise ValueError(f"max_episode_steps must be a positive integer (or -1 / None: no cap), got {value!r}")
+    return int(value)
+
+
 @njit(cache=True)
 def _step_outcome(TERMS, w, CODE, t, t_max, REWARD, TERMINATED, TRUNCATED):
     """Weighted reward, terminated (an end code) and truncated (time limit) per row."""
@@ -43,41 +63,49 @@ def _step_outcome(TERMS, w, CODE, t, t_max, REWARD, TERMINATED, TRUNCATED):
             r += TERMS[i, j] * w[j]
         REWARD[i] = r
         TERMINATED[i] = CODE[i] != RUNNING
-        TRUNCATED[i] = not TERMINATED[i] and t[i] >= t_max - 1e-9
+        TRUNCATED[i] = not TERMINATED[i] and t[i] >= t_max - _TIME_EPS
 
 
 class Engine:
-    """A task, its simulator and its reward weights for N parafoils."""
+    """A task, its simulator and its reward weights for N parafoils.
+
+    `task`: an env id, a task name or a `Task` subclass. The time limit is
+    `max_episode_seconds` (default: the task's), capped at `max_episode_steps`
+    steps of this frame skip when given (as Gymnasium's TimeLimit caps `make`)."""
 
     # action a in [-1, 1]^2 -> (delta_s, delta_a) = ((a0 + 1) / 2, 0.24 a1)
     _ACTION_OFFSET = np.array([1.0, 0.0])
     _ACTION_SCALE = np.array([0.5, DELTA_A_MAX])
 
-    def __init__(self, task_name, n, frame_skip=1, brake_rate=1.0, wind_speed=None, turbulence_w20=0.0,
+    def __init__(self, task, n, frame_skip=1, brake_rate=1.0, wind_speed=None, turbulence_w20=0.0,
                  domain_randomization=None, reward_weights=None, params=None, max_episode_seconds=None,
-                 **task_options):
-        self.task = TASKS[task_name](**task_options)
+                 max_episode_steps=None, **task_options):
+        task_cls = task if isinstance(task, type) else task_for(task)
+        self.task = task_cls(**task_options)
+        schema = self.task.schema
         self.n = n
         self.sim = Simulator(n, params=params, frame_skip=frame_skip, brake_rate=brake_rate,
                              turbulence_w20=turbulence_w20)
         self.randomization = validate_randomization(domain_randomization)
-        lo, hi = DEFAULT_WIND[task_name] if wind_speed is None else (float(v) for v in wind_speed)
+        lo, hi = self.task.default_wind_speed if wind_speed is None else (float(v) for v in wind_speed)
         if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo <= hi):
             raise ValueError(f"wind_speed must be a range 0 <= low <= high in m/s, got {wind_speed!r}")
         self.wind_speed = (lo, hi)
-        weights = dict(self.task.default_weights)
+        weights = schema.default_weights
         for key, value in (reward_weights or {}).items():
             if key not in weights:
-                raise ValueError(f"unknown reward term {key!r} for {task_name}; terms: {tuple(weights)}")
+                raise ValueError(f"unknown reward term {key!r} for {self.task.name}; terms: {tuple(weights)}")
             weights[key] = float(value)
         self.weights = weights
-        self._w = np.array([weights[k] for k in self.task.term_names])
-        self._term_keys = tuple(f"reward_{k}" for k in self.task.term_names)
-        self.max_episode_seconds = float(max_episode_seconds or self.task.max_episode_seconds)
-        self.TASK = np.zeros((n, self.task.n_task))
-        self.OBS = np.zeros((n, self.task.obs_dim))
-        self.TERMS = np.zeros((n, len(self.task.term_names)))
-        self.METRICS = np.zeros((n, len(self.task.metric_names)))
+        self._w = np.array([weights[k] for k in schema.term_names])
+        self._term_keys = tuple(f"reward_{k}" for k in schema.term_names)
+        self.max_episode_seconds = _positive_seconds(
+            self.task.max_episode_seconds if max_episode_seconds is None else max_episode_seconds)
+        self.step_cap = _step_cap(max_episode_steps)
+        self.TASK = np.zeros((n, len(schema.task_vars)))
+        self.OBS = np.zeros((n, len(schema.obs)))
+        self.TERMS = np.zeros((n, len(schema.terms)))
+        self.METRICS = np.zeros((n, len(schema.metrics)))
         self.CODE = np.zeros(n, dtype=np.int64)
         self.SUCCESS = np.zeros(n, dtype=np.bool_)
         self.commands = np.zeros((n, 2))
@@ -87,7 +115,44 @@ class Engine:
 
     @property
     def dt(self):
+        """Seconds per environment step (the 50 Hz frame times frame_skip)."""
         return DT * self.sim.frame_skip
+
+    @property
+    def frame_skip(self):
+        return self.sim.frame_skip
+
+    @frame_skip.setter
+    def frame_skip(self, value):
+        self.sim.set_frame_skip(value)
+
+    @property
+    def time_limit_s(self):
+        """The episode time limit in seconds: max_episode_seconds, or the step cap if shorter."""
+        if self.step_cap is None:
+            return self.max_episode_seconds
+        return min(self.max_episode_seconds, self.step_cap * self.dt)
+
+    @property
+    def max_episode_steps(self):
+        """Steps of this frame skip in an episode that reaches the time limit (what `env.spec` reports)."""
+        return math.ceil(self.time_limit_s / self.dt - _TIME_EPS)
+
+    # -- named access to the task's columns (rows of all sub-environments) --
+    def task_var(self, name):
+        return self.TASK[:, getattr(self.task.schema.T, name)]
+
+    def metric(self, name):
+        return self.METRICS[:, getattr(self.task.schema.M, name)]
+
+    def task_values(self, i):
+        """Row i's task variables as a dict."""
+        return dict(zip((c.name for c in self.task.schema.task_vars), self.TASK[i].tolist(), strict=True))
+
+    def target(self, i):
+        """(north, east) of row i's target or zone centre, None for tasks without one."""
+        values = self.task_values(i)
+        return (values["target_north_m"], values["target_east_m"]) if "target_north_m" in values else None
 
     def reset_rows(self, rows, rngs):
         for i in rows:
@@ -102,13 +167,15 @@ class Engine:
         self.task.evaluate(s.X, s.B, s.W, s.P, self.TASK, s.t, self.OBS, self.TERMS, self.METRICS, self.CODE,
                            self.SUCCESS)
 
-    def step(self, actions, rngs):
-        """Advance all rows; returns (rewards, terminated, truncated)."""
+    def step(self, actions, rngs, hold=None):
+        """Advance all rows but those where the mask `hold` is True (they keep their state and
+        draw no random numbers); returns (rewards, terminated, truncated)."""
         np.multiply(actions + self._ACTION_OFFSET, self._ACTION_SCALE, out=self.commands)
-        self.task.pre_step(self.sim, self.TASK, rngs)
-        self.sim.advance(self.commands, rngs)
+        active = None if hold is None else ~hold
+        self.task.pre_step(self.sim, self.TASK, rngs, active)
+        self.sim.advance(self.commands, rngs, active)
         self._evaluate()
-        _step_outcome(self.TERMS, self._w, self.CODE, self.sim.t, self.max_episode_seconds, self._reward,
+        _step_outcome(self.TERMS, self._w, self.CODE, self.sim.t, self.time_limit_s, self._reward,
                       self._terminated, self._truncated)
         return self._reward.copy(), self._terminated.copy(), self._truncated.copy()
 
@@ -120,10 +187,36 @@ class Engine:
         s = self.sim
         info = {"state": s.X[i].copy(), "brakes": s.B[i].copy(), "joint_force": s.FC[i].copy(),
                 "wind": s.W[i].copy(), "time_s": float(s.t[i])}
-        info.update(zip(self.task.metric_names, self.METRICS[i].tolist(), strict=True))
+        info.update(zip(self.task.schema.metric_names, self.METRICS[i].tolist(), strict=True))
         info.update(zip(self._term_keys, (self.TERMS[i] * self._w).tolist(), strict=True))
-        if self.task.name != "heading":
+        if self.task.has_success:
             info["is_success"] = bool(self.SUCCESS[i])
         if self.CODE[i] != RUNNING:
             info["end_reason"] = END_REASONS[int(self.CODE[i])]
         return info
+
+    def batch_info(self, rows=None):
+        """The infos of `rows` (default all) in Gymnasium's vector layout: one array per key
+        over all N rows with a boolean `_key` mask of the rows that carry it."""
+        s, n = self.sim, self.n
+        mask = np.zeros(n, dtype=bool)
+        mask[slice(None) if rows is None else rows] = True
+        info = {"state": s.X.copy(), "brakes": s.B.copy(), "joint_force": s.FC.copy(), "wind": s.W.copy(),
+                "time_s": s.t.copy()}
+        for name, column in zip(self.task.schema.metric_names, self.METRICS.T, strict=True):
+            info[name] = column.copy()
+        for key, column, w in zip(self._term_keys, self.TERMS.T, self._w, strict=True):
+            info[key] = column * w
+        if self.task.has_success:
+            info["is_success"] = self.SUCCESS.copy()
+        out = {}
+        for key, value in info.items():
+            out[key] = value
+            out[f"_{key}"] = mask.copy()
+        ended = mask & (self.CODE != RUNNING)
+        if ended.any():
+            reasons = np.full(n, None, dtype=object)
+            for i in np.flatnonzero(ended):
+                reasons[i] = END_REASONS[int(self.CODE[i])]
+            out["end_reason"], out["_end_reason"] = reasons, ended
+        return out

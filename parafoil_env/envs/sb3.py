@@ -2,7 +2,8 @@
 
 Same-step autoreset as SB3 expects: a finished sub-environment's last
 observation is `infos[i]["terminal_observation"]`, and `TimeLimit.truncated`
-marks truncation. Sub-environment i is seeded `seed + i`.
+marks truncation. Sub-environment i is seeded `seed + i`. The time limit is the
+engine's, as for `gymnasium.make` and `make_vec`.
 """
 
 from __future__ import annotations
@@ -11,11 +12,11 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
-from parafoil_env.envs import ENV_IDS
 from parafoil_env.envs.engine import Engine, check_actions
-from parafoil_env.envs.env import ACTION_SPACE, _obs_space
+from parafoil_env.envs.env import ACTION_SPACE
+from parafoil_env.envs.tasks import task_for
 
-_TASK_OF_ID = {env_id: task for task, env_id in ENV_IDS.items()}
+SETTABLE = ("frame_skip",)
 
 
 class ParafoilSB3VecEnv(VecEnv):
@@ -24,12 +25,11 @@ class ParafoilSB3VecEnv(VecEnv):
     def __init__(self, env_id, num_envs=8, reset_seed=None, **kwargs):
         """`reset_seed`: if given, every `reset()` re-seeds sub-environment i with
         reset_seed + i (a fixed evaluation set); otherwise `seed()` applies once."""
-        if env_id not in _TASK_OF_ID:
-            raise ValueError(f"unknown parafoil env id {env_id!r}; choose from {tuple(_TASK_OF_ID)}")
-        self.env_id = env_id
-        self.engine = Engine(_TASK_OF_ID[env_id], num_envs, **kwargs)
+        task = task_for(env_id)
+        self.env_id = task.env_id
+        self.engine = Engine(task, num_envs, **kwargs)
         self.render_mode = None
-        super().__init__(num_envs, _obs_space(self.engine.task), ACTION_SPACE)
+        super().__init__(num_envs, task.observation_space(), ACTION_SPACE)
         self._rngs = [gym.utils.seeding.np_random(None)[0] for _ in range(num_envs)]
         self._actions = np.zeros((num_envs, 2))
         self.reset_seed = reset_seed
@@ -70,6 +70,11 @@ class ParafoilSB3VecEnv(VecEnv):
         return [getattr(owner, attr_name) for _ in self._get_indices(indices)]
 
     def set_attr(self, attr_name, value, indices=None):
+        """Only `frame_skip` can change (for all sub-environments: they share one engine)."""
+        if attr_name not in SETTABLE:
+            raise AttributeError(f"ParafoilSB3VecEnv cannot set {attr_name!r}; settable: {SETTABLE}")
+        if indices is not None and sorted(self._get_indices(indices)) != list(range(self.num_envs)):
+            raise ValueError(f"{attr_name} is shared by all sub-environments; set it without indices")
         setattr(self.engine, attr_name, value)
 
     def env_method(self, method_name, *args, indices=None, **kwargs):

@@ -1,6 +1,6 @@
 """Reproduce the manoeuvres of AIAA 2006-6130 (Sec. IV-V, Figs. 2, 5-11) and check them.
 
-    python -m parafoil_env.paper [--out docs]
+    python -m reports.paper [--out docs]
 
 writes PNG figures with the paper's panels and a validation table
 (`validation.md`, `validation.json`): one row per quantity the paper reports,
@@ -17,7 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
+from baselines.ndi import VARIANTS, run_heading, step_metrics
 from parafoil_env import ParafoilModel, ParafoilParams, Schedule, find_trim, simulate
+from parafoil_env.simulate import Trajectory
 from parafoil_env.tables import lookup_deg
 
 FULL_BRAKE = Schedule.ramps((5.0, 1.0, 0.0), (30.0, 0.0, 0.0))       # Sec. IV-A
@@ -310,7 +312,8 @@ FIG14_COMMANDS_DEG = ((0.0, 0.0), (20.0, 90.0), (45.0, 180.0), (70.0, 90.0), (95
 FIG14_DURATION = 130.0
 
 
-def _heading_command(t):
+def fig14_command(t):
+    """The Fig. 14 heading sequence (rad) at time t."""
     value = 0.0
     for t0, deg_cmd in FIG14_COMMANDS_DEG:
         if t >= t0:
@@ -320,8 +323,6 @@ def _heading_command(t):
 
 def ndi_runs(trajs):
     """Fig. 13 (inner loop vs open loop) and the Fig. 14 sequence for every NDI variant."""
-    from baselines.ndi import VARIANTS, run_heading
-
     model = ParafoilModel(delta_a_limit=math.inf)
     x0 = find_trim(model, 0.0)[0].state
     r_ss = math.radians(steady_turn(trajs["turn_+0.24"], 80.0)["rp_deg_s"])
@@ -329,13 +330,11 @@ def ndi_runs(trajs):
     out = {"r_ss": r_ss, "inner": run_heading(model, "paper", x0, None, 100.0,
                                                r_cmd=lambda t: r_ss * ramp(t)[1] / 0.24)}
     for name in VARIANTS:
-        out[name] = run_heading(model, name, x0, _heading_command, FIG14_DURATION)
+        out[name] = run_heading(model, name, x0, fig14_command, FIG14_DURATION)
     return out
 
 
 def ndi_metrics(run):
-    from baselines.ndi import step_metrics
-
     err = deg(np.angle(np.exp(1j * (run["command"] - run["states"][:, 8]))))
     settle, overshoot = step_metrics(run["t"], err, [t for t, _ in FIG14_COMMANDS_DEG[1:]])
     return {"heading_rms_deg": float(np.sqrt(np.mean(err ** 2))), "settling_s": settle, "overshoot_deg": overshoot,
@@ -359,8 +358,6 @@ def ndi_validation(ndi):
 
 
 def ndi_table(ndi):
-    from baselines.ndi import VARIANTS
-
     lines = ["| variant | heading RMS (deg) | settling per step (s, 5 deg band) | overshoot per step (deg) | "
              "saturated fraction | max delta_a | max demand | diverged at (s) |",
              "|---|---:|---|---|---:|---:|---:|---|"]
@@ -401,9 +398,6 @@ def figure_ndi(trajs, ndi, out):
     fig.tight_layout()
     fig.savefig(out / "fig13_ndi_inner.png", dpi=90)
     plt.close(fig)
-
-    from baselines.ndi import VARIANTS
-    from parafoil_env.simulate import Trajectory
 
     run = ndi["sat040"]                  # the paper's apparent |delta_a| <= 0.4
     controls = np.column_stack([np.zeros_like(run["delta_a"]), run["delta_a"]])

@@ -1,6 +1,6 @@
 """Trims, stability and bifurcations versus rigging angle (Sec. IV, Figs. 3-4) and steady turns (Sec. V).
 
-    python -m parafoil_env.bifurcation [--out docs] [--brake 0 0.5 1] [--mu-range -10 15]
+    python -m reports.bifurcation [--out docs] [--brake 0 0.5 1] [--mu-range -10 15]
 
 writes the analogues of Figs. 3 and 4 (alpha_p and glide angle versus mu; solid
 stable, dashed unstable, squares Hopf points, circles folds), a design chart
@@ -196,7 +196,7 @@ def main(argv=None):
               "trims": trims, "turns": turn_rows, "turn_check": check,
               "branches": {str(ds): len(brs) for ds, brs in branches.items()}}
     (args.out / "bifurcation.json").write_text(json.dumps(report, indent=1, default=float))
-    md = ["# Special points, trims and steady turns (`python -m parafoil_env.bifurcation`)\n",
+    md = ["# Special points, trims and steady turns (`python -m reports.bifurcation`)\n",
           f"Full sweep: {sweep_s:.0f} s; largest residual on any branch point {max_residual:.1e}.\n",
           "## Folds and Hopf points\n",
           _md_table(special, ["delta_s", "kind", "mu_deg", "alpha_deg", "gamma_deg", "frequency",
