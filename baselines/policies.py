@@ -16,6 +16,7 @@ import math
 import numpy as np
 
 from baselines.ndi import NDIController
+from parafoil_env.envs.core import glide_trim
 from parafoil_env.model import DELTA_A_MAX
 
 
@@ -96,18 +97,21 @@ class LandingPolicy(_EnginePolicy):
     and flare with full symmetric brake at `flare_height_m` of payload height.
 
     Wind-aware: it reads the steady wind the environment applies (an ideal wind
-    estimate). Glide performance from the trim: `airspeed_h` (m/s horizontal
-    air speed) and `sink` (m/s); a turn onto the target at `turn_rate` (rad/s) costs
-    height at `turn_sink` (m/s, the stalled turn).
+    estimate). Glide performance from the zero-brake trim of the engine's model
+    (horizontal air speed and sink rate); a turn onto the target at `turn_rate`
+    (rad/s) costs height at `turn_sink` (m/s): the full-brake steady turn, 15.2 deg/s
+    and 5.67 m/s (docs/BIFURCATION.md), rounded down and up for margin.
     """
 
     HOMING, LOITER, FINAL = range(3)
 
     def __init__(self, env, variant="best", final_leg_m=150.0, loiter_radius_m=45.0, margin_m=5.0,
-                 flare_height_m=5.0, airspeed_h=10.95, sink=3.83, turn_rate=0.26, turn_sink=5.7):
+                 flare_height_m=5.0, turn_rate=0.26, turn_sink=5.7):
         super().__init__(env, variant)
         self.final_leg_m, self.loiter_radius_m, self.margin_m = final_leg_m, loiter_radius_m, margin_m
-        self.flare_height_m, self.airspeed_h, self.sink = flare_height_m, airspeed_h, sink
+        glide = glide_trim(self.engine.sim.model)
+        self.airspeed_h, self.sink = math.hypot(glide[15], glide[16]), glide[17]
+        self.flare_height_m = flare_height_m
         self.turn_rate, self.turn_sink = turn_rate, turn_sink
         self.phase = [self.HOMING] * self.engine.n
         self._last_t = np.full(self.engine.n, np.inf)

@@ -139,7 +139,7 @@ def air_angles(vp):
 @_inline
 def canopy_coefficients(x, vp, ds, da, P, knots, coef, levels):
     """Eq. 17: tables in (alpha_p, delta_s), Table 2 derivatives; |delta_a| in the
-    longitudinal terms so that left and right turns mirror (READING.md)."""
+    longitudinal terms so that left and right turns mirror (docs/MODEL.md)."""
     vel, alpha, beta = air_angles(vp)
     if vel < 1e-12:
         return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)

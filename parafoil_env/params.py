@@ -34,7 +34,7 @@ def box_inertia(mass: float, a: float, b: float, c: float) -> tuple[float, float
 def apparent_mass_eq15(rho: float, chord: float, span: float, thickness: float):
     """Apparent mass (A, B, C) and inertia (IA, IB, IC) of Eq. 15 (Lissaman and Brown).
 
-    IB is read as rho 0.872 4 c^4 b / (48 pi) (READING.md; the other reading gives
+    IB is read as rho 0.872 4 c^4 b / (48 pi) (docs/MODEL.md; the other reading gives
     an implausible 415 kg m^2).
     """
     c, b, t = chord, span, thickness

@@ -170,7 +170,7 @@ def validation(trajs):
     rows.append(_row("height lost in 3.5 turns at delta_a 0.24 (m)", "Sec. V-A", 450.0,
                      height_in_turns(trajs["turn_+0.24"]), rel_tol=0.1))
     rows.append(_row("turn diameter at delta_a 0.24 (m)", "Sec. V-A", 75.0, 2 * full["radius_m"], rel_tol=0.15,
-                     note="printed as a 75 m radius; 15.6 deg/s at ~10 m/s is a ~35 m radius (READING.md)"))
+                     note="printed as a 75 m radius; 15.6 deg/s at ~10 m/s is a ~35 m radius (docs/MODEL.md)"))
     left = steady_turn(trajs["turn_-0.24"])
     rows.append(_row("left turn mirrors right: r_p(-0.24) + r_p(+0.24) (deg/s)", "Sec. V-A", 0.0,
                      left["rp_deg_s"] + full["rp_deg_s"], 1e-6))

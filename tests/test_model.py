@@ -136,7 +136,7 @@ def test_energy_is_conserved_without_aerodynamics(conservative_model):
 
 
 def test_without_munk_energy_drifts_at_the_munk_power():
-    """READING.md: without the Munk moment, dE/dt = Omega_p . (vp x MF vp)."""
+    """docs/MODEL.md: without the Munk moment, dE/dt = Omega_p . (vp x MF vp)."""
     m = ParafoilModel(ParafoilParams.paper().replace(aerodynamics=False))
     x = _swing_state()
     f, _ = m.derivatives(x, (0.0, 0.0))
