@@ -161,7 +161,7 @@ def test_pickle_round_trip_continues_identically():
 
 
 def test_async_vector_env_runs():
-    vec = gym.vector.AsyncVectorEnv([lambda: gym.make("Parafoil9DOF-Heading-v0")] * 2)
+    vec = gym.vector.AsyncVectorEnv([lambda: gym.make("parafoil_env:Parafoil9DOF-Heading-v0")] * 2)   # any start method
     obs, _ = vec.reset(seed=0)
     obs, *_ = vec.step(np.zeros((2, 2), dtype=np.float32))
     vec.close()
