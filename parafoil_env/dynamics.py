@@ -265,11 +265,24 @@ def derivative(x, ds, da, w, P, knots, coef, levels, out):
 
 
 @_jit
-def derivative_batch(X, U, W, P, knots, coef, levels, XDOT, FC):
-    """Derivatives of every row; P holds one parameter row or one per state."""
-    for i in range(X.shape[0]):
+def derivative_rows(X, U, W, P, knots, coef, levels, XDOT, FC, start, stop):
+    for i in range(start, stop):
         FC[i, 0], FC[i, 1], FC[i, 2] = derivative(X[i], U[i, 0], U[i, 1], W[i], P[row(P, i)], knots, coef,
                                                   levels, XDOT[i])
+
+
+@_jit
+def derivative_batch(X, U, W, P, knots, coef, levels, XDOT, FC):
+    """Derivatives of every row; P holds one parameter row or one per state."""
+    derivative_rows(X, U, W, P, knots, coef, levels, XDOT, FC, 0, X.shape[0])
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def derivative_batch_parallel(X, U, W, P, knots, coef, levels, XDOT, FC, n_chunks):
+    """`derivative_batch` split over threads in `n_chunks` contiguous blocks."""
+    n = X.shape[0]
+    for c in prange(n_chunks):
+        derivative_rows(X, U, W, P, knots, coef, levels, XDOT, FC, c * n // n_chunks, (c + 1) * n // n_chunks)
 
 
 @_inline
@@ -308,6 +321,51 @@ def rk4_batch(X, U, W, dt, P, knots, coef, levels, OUT, FC):
     """RK4 step of every row of X (N, 18); U (N, 3, 2) stage controls, W (N, 3) wind,
     P (1, N_PACKED) shared or (N, N_PACKED) per-row parameters."""
     rk4_rows(X, U, W, dt, P, knots, coef, levels, OUT, FC, 0, X.shape[0])
+
+
+@_jit
+def rk4_state(x, ds, da, dt, P, knots, coef, levels):
+    """One RK4 step of one state with held controls: (next state, Fc), or (None, None) when x is
+    not finite (the caller raises). The validated single-state `ParafoilModel.step`."""
+    for j in range(x.shape[0]):
+        if not math.isfinite(x[j]):
+            return None, None
+    u = np.empty((3, 2))
+    for s in range(3):
+        u[s, 0] = ds
+        u[s, 1] = da
+    out = np.empty(x.shape[0])
+    k = np.empty((4, x.shape[0]))
+    xs = np.empty(x.shape[0])
+    fc = np.empty(3)
+    fc[0], fc[1], fc[2] = rk4_one(x, u, np.zeros(3), dt, P[0], knots, coef, levels, k, xs, out)
+    return out, fc
+
+
+@_jit
+def rk4_advance(states, k, u, w, dt, P, knots, coef, levels):
+    """states[k + 1] = RK4 step of states[k] with stage controls u (3, 2); True if it is finite."""
+    kk = np.empty((4, states.shape[1]))
+    xs = np.empty(states.shape[1])
+    rk4_one(states[k], u, w, dt, P[0], knots, coef, levels, kk, xs, states[k + 1])
+    for j in range(states.shape[1]):
+        if not math.isfinite(states[k + 1, j]):
+            return False
+    return True
+
+
+@_jit
+def rk4_trajectory(states, stages, w, dt, P, knots, coef, levels):
+    """Fill states[1:] from states[0] with RK4 steps under stage controls stages (n, 3, 2);
+    returns the number of steps taken before a non-finite state (n when none)."""
+    kk = np.empty((4, states.shape[1]))
+    xs = np.empty(states.shape[1])
+    for k in range(stages.shape[0]):
+        rk4_one(states[k], stages[k], w, dt, P[0], knots, coef, levels, kk, xs, states[k + 1])
+        for j in range(states.shape[1]):
+            if not math.isfinite(states[k + 1, j]):
+                return k
+    return stages.shape[0]
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

@@ -20,10 +20,11 @@ DELTA_A_MAX = 0.24
 DT = 0.02               # the 50 Hz step of the paper's simulations: RK4, controllers, environments
 # the batched RK4 step runs on all cores from this many states up
 _PARALLEL_FROM = 32
-_STILL_AIR = np.zeros((1, 3))
 
 
-def _as_rows(array, width, name):
+def as_rows(array, width, name):
+    """(rows (N, width) float64 C-contiguous, single) of a (width,) or (N, width) array; ValueError if
+    malformed or not finite."""
     a = np.asarray(array, dtype=np.float64)
     single = a.ndim == 1
     rows = a.reshape(1, -1) if single else a
@@ -36,7 +37,7 @@ def _as_rows(array, width, name):
 
 def check_controls(controls, delta_a_limit=DELTA_A_MAX):
     """Controls (delta_s, delta_a) as (N, 2) rows; raise ValueError when out of range."""
-    rows, single = _as_rows(controls, 2, "controls (delta_s, delta_a)")
+    rows, single = as_rows(controls, 2, "controls (delta_s, delta_a)")
     ds, da = rows[:, 0], rows[:, 1]
     if ds.min() < 0.0 or ds.max() > 1.0:
         bad = ds.min() if ds.min() < 0 else ds.max()
@@ -97,9 +98,9 @@ class ParafoilModel:
 
     def _batch(self, state, controls, wind):
         """Validated, writable C-contiguous (N, 18), (N, 2), (N, 3) rows."""
-        x, single = _as_rows(state, N_STATE, "state")
+        x, single = as_rows(state, N_STATE, "state")
         u, _ = check_controls(controls, self.delta_a_limit)
-        w = np.zeros((1, 3)) if wind is None else _as_rows(wind, 3, "wind")[0]
+        w = np.zeros((1, 3)) if wind is None else as_rows(wind, 3, "wind")[0]
         n = max(x.shape[0], u.shape[0], w.shape[0])
         rows = [r if r.shape[0] == n else np.repeat(r, n, axis=0) if r.shape[0] == 1 else None
                 for r in (x, u, w)]
@@ -115,7 +116,11 @@ class ParafoilModel:
         x, u, w, single = self._batch(state, controls, wind)
         xdot = np.empty_like(x)
         fc = np.empty((x.shape[0], 3))
-        dyn.derivative_batch(x, u, w, self._P_rows, self._knots, self._coef, self._levels, xdot, fc)
+        args = (x, u, w, self._P_rows, self._knots, self._coef, self._levels, xdot, fc)
+        if x.shape[0] >= _PARALLEL_FROM and self._threads > 1:
+            dyn.derivative_batch_parallel(*args, 4 * self._threads)
+        else:
+            dyn.derivative_batch(*args)
         return (xdot[0], fc[0]) if single else (xdot, fc)
 
     def step(self, state, controls, dt=DT, wind=None, stage_controls=None):
@@ -135,22 +140,34 @@ class ParafoilModel:
         return self._rk4(x, stages, w, dt, single)
 
     def _step_one(self, state, controls, dt):
-        """`step` for one state in still air, validated with scalar checks."""
-        x = np.array(state, dtype=np.float64).reshape(1, -1)
-        if x.shape[1] != N_STATE or len(controls) != 2:
-            _as_rows(state, N_STATE, "state")
+        """`step` for one state in still air, validated with scalar checks (one compiled call)."""
+        x = np.asarray(state, dtype=np.float64)
+        if x.shape != (N_STATE,) or len(controls) != 2:
+            as_rows(state, N_STATE, "state")
             check_controls(controls, self.delta_a_limit)
         ds, da = float(controls[0]), float(controls[1])
-        if not (math.isfinite(ds) and math.isfinite(da)):
-            raise ValueError(f"controls (delta_s, delta_a) must be finite, got {(ds, da)}")
-        if not (0.0 <= ds <= 1.0 and abs(da) <= self.delta_a_limit):
+        if not (0.0 <= ds <= 1.0 and abs(da) <= self.delta_a_limit):     # False for NaN too
+            if not (math.isfinite(ds) and math.isfinite(da)):
+                raise ValueError(f"controls (delta_s, delta_a) must be finite, got {(ds, da)}")
             check_controls((ds, da), self.delta_a_limit)
-        if not np.isfinite(x).all():
+        if not (dt > 0 and dt < math.inf):
+            raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
+        out, fc = dyn.rk4_state(x, ds, da, float(dt), self._P_rows, self._knots, self._coef, self._levels)
+        if out is None:
             raise ValueError("state must be finite, got non-finite values")
-        stages = np.empty((1, 3, 2))
-        stages[0, :, 0] = ds
-        stages[0, :, 1] = da
-        return self._rk4(x, stages, _STILL_AIR, dt, single=True)
+        return out, fc
+
+    def advance_into(self, states, k, stage_controls, wind, dt):
+        """states[k + 1] = one RK4 step of states[k] (validated rows of a `simulate` run, still air
+        or a steady `wind` (3,)); False if the new state is not finite."""
+        return dyn.rk4_advance(states, k, stage_controls, wind, dt, self._P_rows, self._knots, self._coef,
+                               self._levels)
+
+    def trajectory_into(self, states, stage_controls, wind, dt):
+        """Fill states[1:] from states[0] with RK4 steps under `stage_controls` (n, 3, 2), validated;
+        returns the steps taken before a non-finite state."""
+        return dyn.rk4_trajectory(states, stage_controls, wind, dt, self._P_rows, self._knots, self._coef,
+                                  self._levels)
 
     def _rk4(self, x, stages, w, dt, single=False):
         """RK4 on validated rows (used by `step` and the environments)."""
@@ -173,9 +190,9 @@ class ParafoilModel:
         terms take |delta_a|, so B is linear in delta_a on each side of zero).
         Built from the same kernels as `derivatives`.
         """
-        x, _ = _as_rows(state, N_STATE, "state")
+        x, _ = as_rows(state, N_STATE, "state")
         check_controls((delta_s, 0.0))
-        w = np.zeros(3) if wind is None else _as_rows(wind, 3, "wind")[0][0]
+        w = np.zeros(3) if wind is None else as_rows(wind, 3, "wind")[0][0]
         tb, tp, b1, b2, b3, b4, _ = dyn.eq4_rhs(x[0], float(delta_s), 0.0, w, self._P, self._knots,
                                              self._coef, self._levels)
         f_da, m_da = dyn.delta_a_loads(x[0], w, 1.0 if side >= 0 else -1.0, self._P)
@@ -238,7 +255,7 @@ class ParafoilModel:
         V = g (mb h_b + mp h_p): gravity acts on the real masses only. Conserved by
         the model with aerodynamics off and the Munk moment on (docs/MODEL.md).
         """
-        x, single = _as_rows(state, N_STATE, "state")
+        x, single = as_rows(state, N_STATE, "state")
         P = self._P
         out = np.empty((x.shape[0], len(dyn.OUTPUT_NAMES)))
         dyn.outputs_batch(x, np.zeros((x.shape[0], 3)), self._P_rows, out)

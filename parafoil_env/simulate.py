@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from parafoil_env.model import STATE_INDEX, check_controls
+from parafoil_env.model import DT, N_STATE, STATE_INDEX, as_rows, check_controls
 
 
 @dataclass(frozen=True)
@@ -65,33 +66,64 @@ class Trajectory:
         return self.outputs[name]
 
 
-def simulate(model, state0, control, duration, dt=0.02, wind=None) -> Trajectory:
+def simulate(model, state0, control, duration, dt=DT, wind=None) -> Trajectory:
     """Integrate from `state0` for `duration` seconds with RK4 steps of `dt`.
 
     `control` is a `Schedule`, sampled at the RK4 stages, or a feedback law `(t, state) ->
     (delta_s, delta_a)` sampled once per step and held (zero-order hold, as a
-    digital controller at 1/dt Hz), or a constant pair.
+    digital controller at 1/dt Hz), or a constant pair. A Schedule runs in one
+    compiled loop; a feedback law costs one compiled step per call.
     """
     n = int(round(duration / dt))
     if n < 1 or abs(n * dt - duration) > 1e-9 * max(1.0, duration):
         raise ValueError(f"duration {duration} must be a positive multiple of dt {dt}")
+    if not (math.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
     if not callable(control):
         const = tuple(float(c) for c in control)
         control: Callable = lambda t, x: const  # noqa: E731
-    x = np.array(state0, dtype=float)
-    states = np.empty((n + 1, x.size))
+    states = np.empty((n + 1, N_STATE))
+    x0, single = as_rows(state0, N_STATE, "state")
+    if not single:
+        raise ValueError(f"state0 must have shape ({N_STATE},), got {np.shape(state0)}")
+    states[0] = x0[0]
+    w = np.zeros(3) if wind is None else as_rows(wind, 3, "wind")[0][0].copy()
     controls = np.empty((n + 1, 2))
-    states[0] = x
-    scheduled = isinstance(control, Schedule)
-    for k in range(n):
-        t = k * dt
-        u = control(t, x)
-        controls[k] = u
-        stages = np.array([u, control(t + 0.5 * dt, x), control(t + dt, x)]) if scheduled else None
-        x, _ = model.step(x, u, dt, wind=wind, stage_controls=stages)
-        if not np.isfinite(x).all():
-            raise FloatingPointError(f"state diverged (non-finite) at t = {t + dt:.3f} s")
-        states[k + 1] = x
-    controls[n] = control(n * dt, x) if scheduled else controls[n - 1]   # a feedback law is not called again
+    if isinstance(control, Schedule):
+        t = np.arange(n + 1) * dt
+        controls[:, 0] = np.interp(t, control.times, control.delta_s)
+        controls[:, 1] = np.interp(t, control.times, control.delta_a)
+        mid = t[:-1] + 0.5 * dt
+        stages = np.empty((n, 3, 2))
+        stages[:, 0] = controls[:-1]
+        stages[:, 1, 0] = np.interp(mid, control.times, control.delta_s)
+        stages[:, 1, 1] = np.interp(mid, control.times, control.delta_a)
+        stages[:, 2, 0] = np.interp(t[:-1] + dt, control.times, control.delta_s)
+        stages[:, 2, 1] = np.interp(t[:-1] + dt, control.times, control.delta_a)
+        taken = model.trajectory_into(states, stages, w, dt)
+        if taken < n:
+            raise FloatingPointError(f"state diverged (non-finite) at t = {taken * dt + dt:.3f} s")
+    else:
+        limit = model.delta_a_limit
+        held = np.empty((3, 2))
+        view = states.view()
+        view.flags.writeable = False                       # the law sees each state, read-only
+        for k in range(n):
+            t = k * dt
+            u = control(t, view[k])
+            try:
+                ds, da = float(u[0]), float(u[1])
+                malformed = len(u) != 2
+            except (TypeError, IndexError, ValueError):
+                malformed = True
+            if malformed:
+                raise ValueError(f"the feedback law must return (delta_s, delta_a), got {u!r} at t = {t:.3f} s")
+            if not (0.0 <= ds <= 1.0 and abs(da) <= limit):   # False for NaN too
+                check_controls((ds, da), limit)            # raises the clear ValueError
+            controls[k, 0], controls[k, 1] = ds, da
+            held[:, 0], held[:, 1] = ds, da
+            if not model.advance_into(states, k, held, w, dt):
+                raise FloatingPointError(f"state diverged (non-finite) at t = {t + dt:.3f} s")
+        controls[n] = controls[n - 1]                      # a feedback law is not called again
     return Trajectory(t=np.arange(n + 1) * dt, states=states, controls=controls,
                       outputs=model.outputs(states, controls, wind))

@@ -62,19 +62,24 @@ def _index(kind, columns):
 
 
 class Schema:
-    """The declared columns of one task; `obs` follows the observations common to all tasks."""
+    """The declared columns of one task (`tasks.base.task_schema` puts the common observations first)."""
 
-    def __init__(self, task_vars, metrics, terms, obs, common_obs=()):
+    def __init__(self, task_vars, metrics, terms, obs):
         self.task_vars = tuple(task_vars)
         self.metrics = tuple(metrics)
         self.terms = tuple(terms)
-        self.obs = tuple(common_obs) + tuple(obs)
+        self.obs = tuple(obs)
         self.T = _index("TaskVars", self.task_vars)
         self.M = _index("Metrics", self.metrics)
         self.R = _index("Terms", self.terms)
         self.O = _index("Observations", self.obs)
         self.obs_scale = np.array([o.scale for o in self.obs])
         self.obs_offset = np.array([o.offset for o in self.obs])
+
+    def kernel_constants(self):
+        """(T, M, R, O, obs_scale, obs_offset): the column indices of the task variables, metrics,
+        reward terms and observations, and the observation scaling, as a kernel reads them."""
+        return self.T, self.M, self.R, self.O, self.obs_scale, self.obs_offset
 
     @property
     def metric_names(self):

@@ -15,7 +15,7 @@ from gymnasium import spaces
 from numba import njit
 
 from parafoil_env import dynamics as dyn
-from parafoil_env.envs.schema import OBS_BOUND, Obs
+from parafoil_env.envs.schema import OBS_BOUND, Column, Obs, Schema
 from parafoil_env.model import DELTA_A_MAX
 
 # episode-end codes
@@ -45,6 +45,16 @@ COMMON_OBS = (
     Obs("delta_a", "delta_a", "asymmetric brake position", DELTA_A_MAX),
 )
 N_COMMON = len(COMMON_OBS)
+# the target or zone centre of the tasks that have one (`Engine.target` reads these names)
+TARGET_VARS = (Column("target_north_m", "target (zone centre), north, m"),
+               Column("target_east_m", "target (zone centre), east, m"))
+
+
+def task_schema(task_vars, metrics, terms, obs):
+    """A task's Schema: its own observation rows follow COMMON_OBS."""
+    return Schema(task_vars, metrics, terms, COMMON_OBS + tuple(obs))
+
+
 _C_SCALE = np.array([o.scale for o in COMMON_OBS])
 _C_OFFSET = np.array([o.offset for o in COMMON_OBS])
 
@@ -85,6 +95,15 @@ def heading_frame(x, dn, de):
     """A north/east vector in the canopy's heading frame (forward, right)."""
     c, s = math.cos(x[8]), math.sin(x[8])
     return c * dn + s * de, -s * dn + c * de
+
+
+@njit(cache=True, error_model="numpy")
+def to_target(x, north, east):
+    """Horizontal distance from the joint to the point (north, east) and that vector in the
+    heading frame: (distance, forward, right)."""
+    dn, de = north - x[0], east - x[1]
+    fwd, right = heading_frame(x, dn, de)
+    return math.hypot(dn, de), fwd, right
 
 
 @njit(cache=True, error_model="numpy")

@@ -9,20 +9,12 @@ from numba import njit
 
 from parafoil_env import dynamics as dyn
 from parafoil_env.dynamics import wrap_angle
-from parafoil_env.envs.schema import Column, Obs, Schema, Term
-from parafoil_env.envs.tasks.base import (
-    COMMON_OBS,
-    NONFINITE,
-    RUNNING,
-    TOUCHDOWN,
-    Task,
-    check_range,
-    common_features,
-    put,
-)
+from parafoil_env.envs.schema import Column, Obs, Term
+from parafoil_env.envs.tasks import base
+from parafoil_env.envs.tasks.base import Task
 from parafoil_env.model import DELTA_A_MAX
 
-SCHEMA = Schema(
+SCHEMA = base.task_schema(
     task_vars=[Column("command_rad", "commanded heading psi_cmd, rad (not wrapped)"),
                Column("next_change_s", "episode time of the next command change, s")],
     metrics=[Column("heading_error_deg", "psi_cmd - psi_p wrapped to [-180, 180), deg"),
@@ -31,26 +23,24 @@ SCHEMA = Schema(
            Term("effort", 0.05, "-|delta_a| / 0.24, per step")],
     obs=[Obs("heading_error_sin", "sin(psi_cmd - psi_p)", "-"),
          Obs("heading_error_cos", "cos(psi_cmd - psi_p)", "-")],
-    common_obs=COMMON_OBS,
 )
-T, M, R, O = SCHEMA.T, SCHEMA.M, SCHEMA.R, SCHEMA.O
-_SCALE, _OFFSET = SCHEMA.obs_scale, SCHEMA.obs_offset
+T, M, R, O, _SCALE, _OFFSET = SCHEMA.kernel_constants()
 
 
 @njit(cache=True, error_model="numpy")
 def heading_evaluate(X, B, W, P, TASK, T_, OBS, TERMS, METRICS, CODE, SUCCESS):
     for i in range(X.shape[0]):
         x = X[i]
-        CODE[i] = common_features(x, B[i], W[i], P[dyn.row(P, i)], OBS[i])
-        err = wrap_angle(TASK[i, T.command_rad] - x[8]) if CODE[i] != NONFINITE else math.pi
-        put(OBS[i], O.heading_error_sin, math.sin(err), _SCALE, _OFFSET)
-        put(OBS[i], O.heading_error_cos, math.cos(err), _SCALE, _OFFSET)
+        CODE[i] = base.common_features(x, B[i], W[i], P[dyn.row(P, i)], OBS[i])
+        err = wrap_angle(TASK[i, T.command_rad] - x[8]) if CODE[i] != base.NONFINITE else math.pi
+        base.put(OBS[i], O.heading_error_sin, math.sin(err), _SCALE, _OFFSET)
+        base.put(OBS[i], O.heading_error_cos, math.cos(err), _SCALE, _OFFSET)
         TERMS[i, R.heading] = -abs(err) / math.pi
         TERMS[i, R.effort] = -abs(B[i, 1]) / DELTA_A_MAX
         METRICS[i, M.heading_error_deg] = math.degrees(err)
         METRICS[i, M.heading_command_deg] = math.degrees(wrap_angle(TASK[i, T.command_rad]))
-        if CODE[i] == RUNNING and x[2] > 0.0:
-            CODE[i] = TOUCHDOWN
+        if CODE[i] == base.RUNNING and x[2] > 0.0:
+            CODE[i] = base.TOUCHDOWN
         SUCCESS[i] = False
 
 
@@ -85,11 +75,11 @@ class HeadingTask(Task):
                 "command_step_deg": (-180.0, 180.0)}
 
     def reset_row(self, sim, task, i, rng, randomization, wind):
+        o, span = self.options, base.check_range
         heading = rng.uniform(-math.pi, math.pi)
-        sim.reset_row(i, rng, rng.uniform(*check_range(self.options, "start_height")), heading, wind=wind,
-                      randomization=randomization)
-        task[i, T.command_rad] = heading + math.radians(rng.uniform(*check_range(self.options, "command_step_deg")))
-        task[i, T.next_change_s] = rng.uniform(*check_range(self.options, "command_interval"))
+        sim.reset_row(i, rng, rng.uniform(*span(o, "start_height")), heading, wind=wind, randomization=randomization)
+        task[i, T.command_rad] = heading + math.radians(rng.uniform(*span(o, "command_step_deg")))
+        task[i, T.next_change_s] = rng.uniform(*span(o, "command_interval"))
 
     def pre_step(self, sim, task, rngs, active=None):
         due = sim.t >= task[:, T.next_change_s]

@@ -2,26 +2,15 @@
 
 from __future__ import annotations
 
-import math
-
 from numba import njit
 
 from parafoil_env import dynamics as dyn
-from parafoil_env.envs.schema import Column, Obs, Schema, Term
-from parafoil_env.envs.tasks.base import (
-    COMMON_OBS,
-    LEFT_REGION,
-    RUNNING,
-    TARGET_HEIGHT,
-    Task,
-    common_features,
-    heading_frame,
-    put,
-)
+from parafoil_env.envs.schema import Column, Obs, Term
+from parafoil_env.envs.tasks import base
+from parafoil_env.envs.tasks.base import Task
 
-SCHEMA = Schema(
-    task_vars=[Column("target_north_m", "zone centre, north, m"), Column("target_east_m", "zone centre, east, m"),
-               Column("target_height_m", "height to come down to, m"),
+SCHEMA = base.task_schema(
+    task_vars=[*base.TARGET_VARS, Column("target_height_m", "height to come down to, m"),
                Column("radius_m", "success radius about the centre, m"),
                Column("region_radius_m", "distance from the centre that ends the episode, m"),
                Column("max_distance_m", "largest distance from the centre so far, m")],
@@ -36,38 +25,34 @@ SCHEMA = Schema(
          Obs("zone_right", "rightward distance to the zone centre / radius", "heading frame, -"),
          Obs("height_above_target", "height above the target", "m", 600.0),
          Obs("distance_ratio", "distance / radius", "-", 1.0, 1.0)],
-    common_obs=COMMON_OBS,
 )
-T, M, R, O = SCHEMA.T, SCHEMA.M, SCHEMA.R, SCHEMA.O
-_SCALE, _OFFSET = SCHEMA.obs_scale, SCHEMA.obs_offset
+T, M, R, O, _SCALE, _OFFSET = SCHEMA.kernel_constants()
 
 
 @njit(cache=True, error_model="numpy")
 def height_loss_evaluate(X, B, W, P, TASK, T_, OBS, TERMS, METRICS, CODE, SUCCESS):
     for i in range(X.shape[0]):
         x, task, obs = X[i], TASK[i], OBS[i]
-        CODE[i] = common_features(x, B[i], W[i], P[dyn.row(P, i)], obs)
-        dn, de = task[T.target_north_m] - x[0], task[T.target_east_m] - x[1]
-        dist = math.hypot(dn, de)
+        CODE[i] = base.common_features(x, B[i], W[i], P[dyn.row(P, i)], obs)
+        dist, fwd, right = base.to_target(x, task[T.target_north_m], task[T.target_east_m])
         radius = task[T.radius_m]
-        fwd, right = heading_frame(x, dn, de)
         above = -x[2] - task[T.target_height_m]
-        put(obs, O.zone_forward, fwd / radius, _SCALE, _OFFSET)
-        put(obs, O.zone_right, right / radius, _SCALE, _OFFSET)
-        put(obs, O.height_above_target, above, _SCALE, _OFFSET)
-        put(obs, O.distance_ratio, dist / radius, _SCALE, _OFFSET)
+        base.put(obs, O.zone_forward, fwd / radius, _SCALE, _OFFSET)
+        base.put(obs, O.zone_right, right / radius, _SCALE, _OFFSET)
+        base.put(obs, O.height_above_target, above, _SCALE, _OFFSET)
+        base.put(obs, O.distance_ratio, dist / radius, _SCALE, _OFFSET)
         task[T.max_distance_m] = max(task[T.max_distance_m], dist)
         TERMS[i, R.descent] = x[17] / 6.0
         TERMS[i, R.outside] = -max(0.0, dist - radius) / radius
         TERMS[i, R.terminal] = 0.0
         SUCCESS[i] = False
-        if CODE[i] == RUNNING:
+        if CODE[i] == base.RUNNING:
             if above <= 0.0:
-                CODE[i] = TARGET_HEIGHT
+                CODE[i] = base.TARGET_HEIGHT
                 SUCCESS[i] = dist <= radius
             elif dist > task[T.region_radius_m]:
-                CODE[i] = LEFT_REGION
-        if CODE[i] != RUNNING:
+                CODE[i] = base.LEFT_REGION
+        if CODE[i] != base.RUNNING:
             TERMS[i, R.terminal] = 1.0 if SUCCESS[i] else -1.0
         METRICS[i, M.distance_m] = dist
         METRICS[i, M.height_above_target_m] = above

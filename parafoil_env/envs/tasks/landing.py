@@ -7,23 +7,12 @@ import math
 from numba import njit
 
 from parafoil_env import dynamics as dyn
-from parafoil_env.envs.schema import Column, Obs, Schema, Term
-from parafoil_env.envs.tasks.base import (
-    COMMON_OBS,
-    LEFT_REGION,
-    NONFINITE,
-    RUNNING,
-    TOUCHDOWN,
-    Task,
-    common_features,
-    heading_frame,
-    payload_height_and_velocity,
-    put,
-)
+from parafoil_env.envs.schema import Column, Obs, Term
+from parafoil_env.envs.tasks import base
+from parafoil_env.envs.tasks.base import Task
 
-SCHEMA = Schema(
-    task_vars=[Column("target_north_m", "target, north, m"), Column("target_east_m", "target, east, m"),
-               Column("previous_distance_m", "horizontal distance at the previous step, m"),
+SCHEMA = base.task_schema(
+    task_vars=[*base.TARGET_VARS, Column("previous_distance_m", "horizontal distance at the previous step, m"),
                Column("success_radius_m", "a touchdown this close to the target is a success, m"),
                Column("region_radius_m", "distance from the target that ends the episode, m")],
     metrics=[Column("distance_m", "horizontal distance of the joint from the target, m"),
@@ -39,10 +28,8 @@ SCHEMA = Schema(
          Obs("height", "height of the joint C", "m", 600.0),
          Obs("ground_forward", "forward ground speed", "heading frame, m/s (wind shows here)", 15.0),
          Obs("ground_right", "rightward ground speed", "heading frame, m/s (wind shows here)", 15.0)],
-    common_obs=COMMON_OBS,
 )
-T, M, R, O = SCHEMA.T, SCHEMA.M, SCHEMA.R, SCHEMA.O
-_SCALE, _OFFSET = SCHEMA.obs_scale, SCHEMA.obs_offset
+T, M, R, O, _SCALE, _OFFSET = SCHEMA.kernel_constants()
 
 
 @njit(cache=True, error_model="numpy")
@@ -50,36 +37,34 @@ def landing_evaluate(X, B, W, P, TASK, T_, OBS, TERMS, METRICS, CODE, SUCCESS):
     for i in range(X.shape[0]):
         x, task, obs = X[i], TASK[i], OBS[i]
         p = P[dyn.row(P, i)]
-        CODE[i] = common_features(x, B[i], W[i], p, obs)
-        dn, de = task[T.target_north_m] - x[0], task[T.target_east_m] - x[1]
-        dist = math.hypot(dn, de)
-        fwd, right = heading_frame(x, dn, de)
-        gf, gr = heading_frame(x, x[15], x[16])
-        put(obs, O.target_forward, fwd, _SCALE, _OFFSET)
-        put(obs, O.target_right, right, _SCALE, _OFFSET)
-        put(obs, O.height, -x[2], _SCALE, _OFFSET)
-        put(obs, O.ground_forward, gf, _SCALE, _OFFSET)
-        put(obs, O.ground_right, gr, _SCALE, _OFFSET)
-        TERMS[i, R.progress] = (task[T.previous_distance_m] - dist) / 10.0 if CODE[i] != NONFINITE else 0.0
+        CODE[i] = base.common_features(x, B[i], W[i], p, obs)
+        dist, fwd, right = base.to_target(x, task[T.target_north_m], task[T.target_east_m])
+        gf, gr = base.heading_frame(x, x[15], x[16])
+        base.put(obs, O.target_forward, fwd, _SCALE, _OFFSET)
+        base.put(obs, O.target_right, right, _SCALE, _OFFSET)
+        base.put(obs, O.height, -x[2], _SCALE, _OFFSET)
+        base.put(obs, O.ground_forward, gf, _SCALE, _OFFSET)
+        base.put(obs, O.ground_right, gr, _SCALE, _OFFSET)
+        TERMS[i, R.progress] = (task[T.previous_distance_m] - dist) / 10.0 if CODE[i] != base.NONFINITE else 0.0
         task[T.previous_distance_m] = dist
         TERMS[i, R.miss] = 0.0
         TERMS[i, R.touchdown_speed] = 0.0
         SUCCESS[i] = False
-        height, vel = (0.0, (0.0, 0.0, 0.0)) if CODE[i] == NONFINITE else payload_height_and_velocity(x, p)
+        height, vel = (0.0, (0.0, 0.0, 0.0)) if CODE[i] == base.NONFINITE else base.payload_height_and_velocity(x, p)
         METRICS[i, M.distance_m] = dist
         METRICS[i, M.payload_height_m] = height
         METRICS[i, M.vertical_speed_m_s] = vel[2]
         METRICS[i, M.horizontal_speed_m_s] = math.hypot(vel[0], vel[1])
         success_radius = task[T.success_radius_m]
-        if CODE[i] == RUNNING:
+        if CODE[i] == base.RUNNING:
             if height <= 0.0:
-                CODE[i] = TOUCHDOWN
+                CODE[i] = base.TOUCHDOWN
                 SUCCESS[i] = dist <= success_radius
                 TERMS[i, R.miss] = -dist / success_radius
                 TERMS[i, R.touchdown_speed] = -math.sqrt(vel[0] ** 2 + vel[1] ** 2 + vel[2] ** 2) / 5.0
             elif dist > task[T.region_radius_m]:
-                CODE[i] = LEFT_REGION
-        if CODE[i] >= NONFINITE or CODE[i] == LEFT_REGION:
+                CODE[i] = base.LEFT_REGION
+        if CODE[i] >= base.NONFINITE or CODE[i] == base.LEFT_REGION:
             TERMS[i, R.miss] = -task[T.region_radius_m] / success_radius
 
 
