@@ -118,6 +118,24 @@ def _checkpoint_callback(save_freq, directory):
     return Checkpoint()
 
 
+def _after_evaluation(report):
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class AfterEvaluation(BaseCallback):
+        def _on_step(self):
+            report(self.model.num_timesteps, float(self.parent.last_mean_reward))
+            return True
+
+    return AfterEvaluation()
+
+
+def latest_checkpoint(run):
+    """The newest periodic checkpoint of a run directory (its model .zip), or None."""
+    found = [(int(m.group(1)), p) for p in Path(run, "checkpoints").glob("rl_model_*_steps.zip")
+             if (m := CHECKPOINT.search(p.name))]
+    return max(found)[1] if found else None
+
+
 def _save_best_normalization(path):
     from stable_baselines3.common.callbacks import BaseCallback
 
@@ -130,22 +148,29 @@ def _save_best_normalization(path):
 
 
 def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs=None, hyperparams=None,
-          output=None, resume=None, device="cpu", progress_bar=True, verbose=0, checkpoint_freq=None):
-    """Train and return the run directory. Ctrl-C saves a checkpoint and stops cleanly."""
+          output=None, resume=None, device="cpu", progress_bar=True, verbose=0, checkpoint_freq=None,
+          overrides=None, env_kwargs=None, threads=1, on_evaluation=None):
+    """Train and return the run directory. Ctrl-C saves a checkpoint and stops cleanly.
+
+    `overrides` replace entries of the hyperparameter file (any key, `eval_freq` included),
+    `env_kwargs` are merged into its `env_kwargs`; `threads` is torch's thread count (one per
+    core the run may use); `on_evaluation(timesteps, mean_reward)` is called after each
+    evaluation (the sweeps report to Ray Tune through it)."""
     import torch
     from stable_baselines3.common.callbacks import CallbackList, EvalCallback
     from stable_baselines3.common.logger import configure
     from stable_baselines3.common.utils import set_random_seed
     from stable_baselines3.common.vec_env import VecNormalize
 
-    torch.set_num_threads(1)
+    torch.set_num_threads(int(threads))
     algos = algorithms()
     if algo not in algos:
         raise ValueError(f"unknown algorithm {algo!r}; choose from {sorted(algos)}")
-    entry = load_hyperparams(algo, env_id, hyperparams)
+    entry = {**load_hyperparams(algo, env_id, hyperparams), **(overrides or {})}
     total = int(timesteps if timesteps is not None else entry.get("n_timesteps", 100_000))
     n_envs = int(n_envs if n_envs is not None else entry.get("n_envs", 1))
-    env_kwargs = dict(entry.get("env_kwargs", {}))
+    env_kwargs = {**entry.get("env_kwargs", {}), **(env_kwargs or {})}
+    entry["env_kwargs"] = env_kwargs
     normalize = dict(entry.get("normalize", {}))
     eval_freq = max(1, int(entry.get("eval_freq", 10_000)) // n_envs)
     n_eval = int(entry.get("n_eval_episodes", 8))
@@ -180,7 +205,8 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     callbacks = CallbackList([
         EvalCallback(eval_venv, n_eval_episodes=n_eval, eval_freq=eval_freq, log_path=str(run),
                      best_model_save_path=str(run), deterministic=True, verbose=verbose,
-                     callback_on_new_best=_save_best_normalization(run / "best_vecnormalize.pkl")),
+                     callback_on_new_best=_save_best_normalization(run / "best_vecnormalize.pkl"),
+                     callback_after_eval=None if on_evaluation is None else _after_evaluation(on_evaluation)),
         _checkpoint_callback(max(1, (checkpoint_freq or 5 * eval_freq * n_envs) // n_envs), checkpoints),
     ])
     remaining = total - model.num_timesteps

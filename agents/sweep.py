@@ -1,0 +1,207 @@
+"""Sweeps on Ray Tune: the training matrix (algorithms x environments x seeds) and hyperparameter search.
+
+    python -m agents.sweep --algos ppo sac --envs Parafoil9DOF-Heading-v0 --seeds 0 1 2 --timesteps 200000 \\
+        --out runs/sweep                                  # a local Ray runtime, nothing to set up
+    python -m agents.sweep ... --out /shared/sweep --address HEAD_IP:6379    # join a cluster (`ray start`)
+    python -m agents.sweep ... --out runs/sweep --resume  # after Ctrl-C or a crash: finished trials stay
+    python -m agents.sweep --optimize --algo ppo --env Parafoil9DOF-Heading-v0 --trials 16 --timesteps 200000 \\
+        --out runs/search                                 # Optuna TPE + ASHA; writes runs/search/best_ppo.yml
+
+A trial is one `agents.training.train` run in `DIR/<algo>_<task>_seed<k>/` (the layout `train.py`
+writes, so `python -m agents.benchmark --runs DIR` evaluates a sweep). Trials checkpoint with
+train.py's own checkpoints; Ray's failure config retries a trial whose worker or node dies, and the
+retry resumes from the run directory's newest checkpoint (on storage every node sees). Ray Tune's
+experiment state lives in `DIR/tune/`; `DIR/sweep.json` lists every trial with its status, final
+evaluation and wall-clock. Scheduling, retries and resumption are Ray's.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from agents.training import latest_checkpoint, load_hyperparams, run_name, train
+
+EXPERIMENT = "tune"
+MAX_FAILURES = 3
+# Optuna search spaces (rl-zoo3's usual ranges, narrowed to what fits these tasks)
+SEARCH_SPACES = {
+    "ppo": {"learning_rate": ("loguniform", 1e-4, 1e-3), "n_steps": ("choice", [128, 256, 512]),
+            "gamma": ("choice", [0.98, 0.99, 0.995]), "gae_lambda": ("choice", [0.9, 0.95, 0.98]),
+            "clip_range": ("choice", [0.1, 0.2, 0.3]), "ent_coef": ("loguniform", 1e-8, 1e-2)},
+    "sac": {"learning_rate": ("loguniform", 1e-4, 1e-3), "batch_size": ("choice", [128, 256, 512]),
+            "gamma": ("choice", [0.98, 0.99, 0.995]), "tau": ("choice", [0.005, 0.01, 0.02]),
+            "train_freq": ("choice", [1, 4, 8])},
+}
+
+
+def run_trial(config):
+    """Ray Tune trainable: one training run, resumed from its newest checkpoint when it exists."""
+    from ray import tune
+
+    config = flat(config)
+    algo, env_id, seed = config["algo"], config["env_id"], config["seed"]
+    run = Path(config["out"]) / trial_dir(config, tune.get_context().get_trial_id())
+    run.mkdir(parents=True, exist_ok=True)
+    with open(run / "attempts.txt", "a") as fh:            # one line per start: retries are visible
+        fh.write(f"{time.time():.3f} {os.getpid()}\n")
+    started = time.time()
+    timesteps = int(config["timesteps"])
+    if not (run / "final_model.zip").exists():
+        overrides = dict(config.get("overrides") or {})
+        overrides.setdefault("eval_freq", max(1, timesteps // config.get("evaluations", 4)))
+
+        def report(steps, mean_reward):
+            tune.report({"eval_mean_reward": mean_reward, "timesteps": steps})
+
+        train(algo, env_id, timesteps, seed, hyperparams=config.get("hyperparams"), output=run,
+              resume=latest_checkpoint(run), progress_bar=False, overrides=overrides,
+              env_kwargs=config.get("env_kwargs"), threads=int(config["cpus"]), on_evaluation=report,
+              checkpoint_freq=config.get("checkpoint_freq"))
+    tune.report({**final_evaluation(run), "trial_wall_s": time.time() - started, "run_dir": str(run)})
+
+
+def flat(config):
+    """A trial's config with a matrix trial's grid value (algo, env_id, seed) at the top level."""
+    return {**config, **config.get("run", {})}
+
+
+def trial_dir(config, trial_id):
+    """The run directory of a trial under the sweep directory: train.py's `<algo>_<task>_seed<k>`
+    (search trials, which share algo, env and seed, add their trial id under `trials/`)."""
+    name = run_name(config["algo"], config["env_id"], config["seed"])
+    return f"trials/{name}_{trial_id}" if config.get("search") else name
+
+
+def final_evaluation(run):
+    """The last and the best EvalCallback mean return of a run directory, and its steps."""
+    data = np.load(Path(run) / "evaluations.npz")
+    means = data["results"].mean(axis=1)
+    return {"eval_mean_reward": float(means[-1]), "best_eval_mean_reward": float(means.max()),
+            "timesteps": int(data["timesteps"][-1])}
+
+
+def _space(algo):
+    from ray import tune
+
+    kinds = {"loguniform": tune.loguniform, "choice": tune.choice}
+    return {key: kinds[kind](*args) for key, (kind, *args) in SEARCH_SPACES[algo].items()}
+
+
+def make_tuner(args, out):
+    """The Tuner of a matrix sweep or a search (or the restored one with --resume)."""
+    from ray import tune
+    from ray.tune.schedulers import ASHAScheduler
+    from ray.tune.search.optuna import OptunaSearch
+
+    trainable = tune.with_resources(run_trial, {"cpu": args.cpus_per_trial})
+    storage = str(out.resolve())
+    if args.resume:
+        return tune.Tuner.restore(str(out.resolve() / EXPERIMENT), trainable, resume_errored=True)
+    common = {"out": storage, "timesteps": args.timesteps, "cpus": args.cpus_per_trial,
+              "env_kwargs": json.loads(args.env_kwargs) if args.env_kwargs else None,
+              "hyperparams": args.hyperparams, "checkpoint_freq": args.checkpoint_freq}
+    run_config = tune.RunConfig(name=EXPERIMENT, storage_path=storage, verbose=0,
+                                failure_config=tune.FailureConfig(max_failures=MAX_FAILURES))
+    if args.optimize:
+        space = {**common, "algo": args.algo, "env_id": args.env, "seed": args.seeds[0], "search": True,
+                 "evaluations": 8, "overrides": _space(args.algo)}
+        searcher = OptunaSearch(metric="eval_mean_reward", mode="max", seed=args.seeds[0])
+        scheduler = ASHAScheduler(time_attr="timesteps", metric="eval_mean_reward", mode="max",
+                                  max_t=args.timesteps, grace_period=max(1, args.timesteps // 4))
+        tune_config = tune.TuneConfig(search_alg=searcher, scheduler=scheduler, num_samples=args.trials)
+        return tune.Tuner(trainable, param_space=space, tune_config=tune_config, run_config=run_config)
+    matrix = [{"algo": a, "env_id": e, "seed": s} for a in args.algos for e in args.envs for s in args.seeds]
+    space = {**common, "run": tune.grid_search(matrix)}
+    return tune.Tuner(trainable, param_space=space, run_config=run_config)
+
+
+def summarize(results, out):
+    """DIR/sweep.json: every trial with its status, final evaluation and wall-clock."""
+    rows = []
+    for result in results:
+        config = flat(result.config)
+        metrics = result.metrics or {}
+        status = "ERROR" if result.error else "TERMINATED" if metrics.get("done") else "INCOMPLETE"
+        rows.append({"trial": trial_dir(config, metrics.get("trial_id")), "status": status,
+                     "algo": config["algo"], "env_id": config["env_id"], "seed": config["seed"],
+                     "node_ip": metrics.get("node_ip"),
+                     "eval_mean_reward": metrics.get("eval_mean_reward"),
+                     "best_eval_mean_reward": metrics.get("best_eval_mean_reward"),
+                     "timesteps": metrics.get("timesteps"), "wall_s": metrics.get("time_total_s"),
+                     "overrides": {k: v for k, v in (config.get("overrides") or {}).items()},
+                     "error": None if result.error is None else str(result.error)[:500]})
+    (out / "sweep.json").write_text(json.dumps(rows, indent=1, default=str))
+    return rows
+
+
+def write_best_yaml(results, args, out):
+    """The best configuration of a search as an rl-zoo3-style file that `train.py --hyperparams` reads."""
+    best = results.get_best_result(metric="eval_mean_reward", mode="max")
+    entry = {**load_hyperparams(args.algo, args.env, args.hyperparams), **best.config["overrides"]}
+    path = out / f"best_{args.algo}.yml"
+    header = (f"# best of {args.trials} trials (Optuna TPE, ASHA), eval_mean_reward "
+              f"{best.metrics['eval_mean_reward']:.4g} at {best.metrics.get('timesteps')} steps\n")
+    path.write_text(header + yaml.safe_dump({args.env: entry}, sort_keys=False))
+    return path
+
+
+def parse(argv=None):
+    from parafoil_env.envs import ENV_IDS
+
+    ids = list(ENV_IDS.values())
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--algos", nargs="+", default=["ppo", "sac"], choices=["ppo", "sac"])
+    parser.add_argument("--envs", nargs="+", default=ids[:1], choices=ids)
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--timesteps", type=int, required=True, help="environment steps per trial")
+    parser.add_argument("--env-kwargs", help="JSON merged into every trial's env_kwargs")
+    parser.add_argument("--hyperparams", help="rl-zoo3-style YAML (default agents/hyperparams/<algo>.yml)")
+    parser.add_argument("--out", type=Path, required=True, help="sweep directory (shared storage on a cluster)")
+    parser.add_argument("--address", help="HOST:PORT of a running Ray cluster (default: a local runtime)")
+    parser.add_argument("--node-ip", help="this machine's address for Ray (tests: 127.0.0.1)")
+    parser.add_argument("--resume", action="store_true", help="continue the sweep in --out; finished trials stay")
+    parser.add_argument("--cpus-per-trial", type=int, default=1, help="CPUs per trial, also its torch threads")
+    parser.add_argument("--checkpoint-freq", type=int, help="steps between a trial's checkpoints")
+    parser.add_argument("--optimize", action="store_true", help="hyperparameter search instead of the matrix")
+    parser.add_argument("--algo", default="ppo", choices=["ppo", "sac"], help="--optimize: the algorithm")
+    parser.add_argument("--env", default=ids[0], choices=ids, help="--optimize: the environment")
+    parser.add_argument("--trials", type=int, default=8, help="--optimize: number of trials")
+    args = parser.parse_args(argv)
+    if args.cpus_per_trial < 1 or args.timesteps < 1:
+        parser.error("--cpus-per-trial and --timesteps must be positive")
+    return args
+
+
+def main(argv=None):
+    import ray
+
+    args = parse(argv)
+    out = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    init = {"address": args.address} if args.address else {"num_cpus": os.cpu_count(), "include_dashboard": False}
+    if args.node_ip:
+        init["_node_ip_address"] = args.node_ip
+    ray.init(**init, log_to_driver=False)
+    try:
+        results = make_tuner(args, out).fit()
+        rows = summarize(results, out)
+        done = sum(r["status"] == "TERMINATED" for r in rows)
+        print(f"{done} of {len(rows)} trials finished; {out / 'sweep.json'}")
+        if args.optimize and done:
+            print(f"best configuration: {write_best_yaml(results, args, out)}")
+        elif done < len(rows):
+            print(f"continue with: python -m agents.sweep ... --out {out} --resume")
+    finally:
+        ray.shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,116 @@
+"""Sweeps on a real two-node Ray cluster on this machine (loopback only), tiny budgets."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
+ray = pytest.importorskip("ray")
+from ray.cluster_utils import Cluster  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+LOOPBACK = "127.0.0.1"
+HEADING = "Parafoil9DOF-Heading-v0"
+FAST_FAILURE_DETECTION = {"health_check_initial_delay_ms": 0, "health_check_period_ms": 500,
+                          "health_check_failure_threshold": 2}
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    c = Cluster(initialize_head=True, head_node_args={
+        "num_cpus": 1, "node_ip_address": LOOPBACK, "include_dashboard": False,
+        "_system_config": FAST_FAILURE_DETECTION})
+    c.add_node(num_cpus=1, node_ip_address=LOOPBACK)
+    c.wait_for_nodes()
+    yield c
+    c.shutdown()
+
+
+def sweep_command(cluster, out, *args):
+    return [sys.executable, "-m", "agents.sweep", "--address", cluster.address, "--node-ip", LOOPBACK,
+            "--out", str(out), *args]
+
+
+def run_sweep(cluster, out, *args, timeout=150):
+    proc = subprocess.run(sweep_command(cluster, out, *args), cwd=ROOT, capture_output=True, text=True,
+                          timeout=timeout, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return json.loads((out / "sweep.json").read_text())
+
+
+def attempts(run):
+    return len((run / "attempts.txt").read_text().splitlines())
+
+
+def test_matrix_sweep_writes_every_run_directory_and_metrics(cluster, tmp_path):
+    from agents.benchmark import find_models
+
+    rows = run_sweep(cluster, tmp_path, "--algos", "ppo", "--envs", HEADING, "--seeds", "0", "1",
+                     "--timesteps", "2048")
+    assert [r["status"] for r in rows] == ["TERMINATED"] * 2
+    assert {r["trial"] for r in rows} == {"ppo_heading_seed0", "ppo_heading_seed1"}
+    assert all(r["eval_mean_reward"] < 0 and r["timesteps"] >= 2048 and r["wall_s"] > 0 for r in rows)
+    for seed in (0, 1):
+        run = tmp_path / f"ppo_heading_seed{seed}"
+        assert (run / "final_model.zip").exists() and (run / "progress.csv").exists()
+    assert [label for label, _, _ in find_models(tmp_path, "ppo", HEADING, [0, 1], False)] == \
+        ["ppo-seed0", "ppo-seed1"]                       # the benchmark reads a sweep directly
+
+
+def test_a_node_removed_mid_sweep_loses_no_trial(cluster, tmp_path):
+    extra = cluster.add_node(num_cpus=1, node_ip_address=LOOPBACK)
+    cluster.wait_for_nodes()
+    proc = subprocess.Popen(sweep_command(cluster, tmp_path, "--algos", "ppo", "--envs", HEADING, "--seeds",
+                                          "0", "1", "2", "--timesteps", "16384", "--checkpoint-freq", "4096"),
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)})
+    runs = [tmp_path / f"ppo_heading_seed{s}" for s in range(3)]
+    deadline = time.time() + 90
+    while not all((r / "attempts.txt").exists() for r in runs) and time.time() < deadline:
+        time.sleep(0.2)
+    time.sleep(3.0)                                   # all three trials are training, one on each node
+    cluster.remove_node(extra)
+    _, err = proc.communicate(timeout=180)
+    assert proc.returncode == 0, err[-3000:]
+    rows = json.loads((tmp_path / "sweep.json").read_text())
+    assert [r["status"] for r in rows] == ["TERMINATED"] * 3
+    assert all((r / "final_model.zip").exists() for r in runs)
+    assert sum(attempts(r) for r in runs) > 3         # the trial on the removed node was retried
+
+
+def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, tmp_path):
+    args = ("--algos", "ppo", "--envs", HEADING, "--seeds", "0", "1", "2", "--timesteps", "4096")
+    proc = subprocess.Popen(sweep_command(cluster, tmp_path, *args), cwd=ROOT, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    runs = [tmp_path / f"ppo_heading_seed{s}" for s in range(3)]
+    deadline = time.time() + 120
+    while not any((r / "final_model.zip").exists() for r in runs) and time.time() < deadline:
+        time.sleep(0.1)
+    finished = {r: (r / "final_model.zip").stat().st_mtime for r in runs if (r / "final_model.zip").exists()}
+    time.sleep(2.0)                                   # they report to Tune; the third trial is starting
+    proc.send_signal(signal.SIGINT)                   # Ctrl-C: Tune stops and saves the experiment
+    proc.communicate(timeout=120)
+    assert 1 <= len(finished) < 3 and not all((r / "final_model.zip").exists() for r in runs)
+    rows = run_sweep(cluster, tmp_path, *args, "--resume")
+    assert [r["status"] for r in rows] == ["TERMINATED"] * 3
+    for run, mtime in finished.items():               # finished trials were not trained again
+        assert attempts(run) == 1 and (run / "final_model.zip").stat().st_mtime == mtime
+    assert all((r / "final_model.zip").exists() for r in runs)
+
+
+def test_search_writes_a_yaml_that_train_reads(cluster, tmp_path):
+    from agents.training import load_hyperparams
+
+    rows = run_sweep(cluster, tmp_path, "--optimize", "--algo", "ppo", "--env", HEADING, "--trials", "3",
+                     "--timesteps", "8192")
+    assert len(rows) == 3 and all(r["status"] == "TERMINATED" for r in rows)
+    assert len({json.dumps(r["overrides"], sort_keys=True) for r in rows}) == 3      # three sampled configs
+    entry = load_hyperparams("ppo", HEADING, tmp_path / "best_ppo.yml")
+    best = max(rows, key=lambda r: r["eval_mean_reward"])
+    assert all(entry[k] == v for k, v in best["overrides"].items())
