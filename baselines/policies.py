@@ -16,6 +16,7 @@ import math
 import numpy as np
 
 from baselines.ndi import NDIController
+from baselines.wind_estimate import WindEstimator, measure
 from parafoil_env.envs.core import glide_trim
 from parafoil_env.model import DELTA_A_MAX
 
@@ -30,16 +31,28 @@ def _engine(env):
 
 
 class _EnginePolicy:
-    """Common part: one NDI controller per sub-environment, actions from (delta_s, delta_a)."""
+    """Common part: one NDI controller per sub-environment, a wind source, actions from
+    (delta_s, delta_a). `wind`: "oracle" (the steady wind the environment draws, an ideal
+    estimate) or "estimated" (`wind_estimate.WindEstimator` on the sensors' wind triangle)."""
 
-    def __init__(self, env, variant="best"):
+    def __init__(self, env, variant="best", wind="oracle"):
+        if wind not in ("oracle", "estimated"):
+            raise ValueError(f"wind must be 'oracle' or 'estimated', got {wind!r}")
         self.engine = _engine(env)
         model = self.engine.sim.model
         self.controllers = [NDIController(model, variant, dt=self.engine.dt) for _ in range(self.engine.n)]
+        self.wind_source = wind
+        self.estimator = WindEstimator(self.engine.n, self.engine.dt)
+        self._last_t = np.full(self.engine.n, np.inf)
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         """(action, state) like SB3; `observation` only fixes the batch shape."""
         sim = self.engine.sim
+        for i in np.flatnonzero(sim.t < self._last_t):    # a new episode in row i
+            self.estimator.restart(i)
+            self.start_episode(i)
+        self._last_t = sim.t.copy()
+        self.estimator.update(measure(self.engine))
         actions = np.empty((self.engine.n, 2), dtype=np.float32)
         for i, ctl in enumerate(self.controllers):
             ctl.delta_a = sim.B[i, 1]                     # the actuator's real position
@@ -47,6 +60,13 @@ class _EnginePolicy:
             actions[i] = (2.0 * delta_s - 1.0, delta_a / DELTA_A_MAX)
         single = np.ndim(observation) == 1
         return (actions[0] if single else actions), state
+
+    def wind(self, i):
+        """The wind row i plans with (NED, m/s)."""
+        return self.engine.sim.W[i] if self.wind_source == "oracle" else self.estimator.estimate[i]
+
+    def start_episode(self, i):
+        """Reset per-episode guidance state of row i (default: none)."""
 
     def controls(self, i, ctl):
         raise NotImplementedError
@@ -64,11 +84,18 @@ class NDIHeadingPolicy(_EnginePolicy):
 
 
 def orbit_heading(x, centre, radius, gain):
-    """Vector-field circle following (clockwise, right turns): heading command that
-    points at the centre from far away and along the circle on it."""
+    """Vector-field circle following (clockwise, right turns): the direction that points at
+    the centre from far away and along the circle on it (a heading, or a ground course)."""
     dn, de = x[0] - centre[0], x[1] - centre[1]
     bearing = math.atan2(de, dn)
     return bearing + 0.5 * math.pi + math.atan(gain * (math.hypot(dn, de) - radius))
+
+
+def heading_for_course(course, wind, airspeed_h):
+    """The heading that makes good the ground `course` in `wind` at horizontal airspeed
+    `airspeed_h` (crab angle; the crosswind capped at 95 % of the airspeed)."""
+    cross = -math.sin(course) * wind[0] + math.cos(course) * wind[1]
+    return course - math.asin(min(max(cross / airspeed_h, -0.95), 0.95))
 
 
 class OrbitPolicy(_EnginePolicy):
@@ -114,7 +141,9 @@ class LandingPolicy(_EnginePolicy):
         self.flare_height_m = flare_height_m
         self.turn_rate, self.turn_sink = turn_rate, turn_sink
         self.phase = [self.HOMING] * self.engine.n
-        self._last_t = np.full(self.engine.n, np.inf)
+
+    def start_episode(self, i):
+        self.phase[i] = self.HOMING
 
     def _height_needed(self, x, wind, target):
         dn, de = target[0] - x[0], target[1] - x[1]
@@ -126,9 +155,6 @@ class LandingPolicy(_EnginePolicy):
 
     def controls(self, i, ctl):
         sim = self.engine.sim
-        if sim.t[i] < self._last_t[i]:                    # a new episode
-            self.phase[i] = self.HOMING
-        self._last_t[i] = sim.t[i]
         x, wind = sim.X[i], sim.W[i]
         target = self.engine.target(i)
         speed = math.hypot(wind[0], wind[1])

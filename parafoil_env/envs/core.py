@@ -60,14 +60,14 @@ def rotate_heading(x, psi):
 
 
 @njit(cache=True, error_model="numpy")
-def advance(X, B, CMD, W, TS, NOISE, W20, rates, frames, P, knots, coef, levels, FC, ACTIVE):
+def advance(X, B, CMD, W, TS, NOISE, W20, rates, frames, P, knots, coef, levels, FC, WT, ACTIVE):
     """Hold the brake commands CMD (N, 2) for `frames` frames of DT seconds, in the rows
     where ACTIVE (N,) is True (the others are left as they are).
 
     Per frame: brakes B move toward CMD at `rates` (per second; <= 0: no limit),
     turbulence TS (N, 5) is stepped with NOISE (N, frames, 3), the state X takes
     one RK4 step in the wind W + turbulence. A row stops once non-finite.
-    FC receives the joint force at the last frame.
+    FC and WT receive the joint force and the local wind (steady + turbulence) at the last frame.
     """
     k = np.empty((4, 18))
     xs = np.empty(18)
@@ -95,6 +95,7 @@ def advance(X, B, CMD, W, TS, NOISE, W20, rates, frames, P, knots, coef, levels,
             wind[1] = W[i, 1] + s_ * tu + c * tv
             wind[2] = W[i, 2] + tw
             FC[i, 0], FC[i, 1], FC[i, 2] = dyn.rk4_one(X[i], u, wind, DT, p, knots, coef, levels, k, xs, nxt)
+            WT[i, 0], WT[i, 1], WT[i, 2] = wind[0], wind[1], wind[2]
             finite = True
             for j in range(18):
                 X[i, j] = nxt[j]
@@ -129,6 +130,7 @@ class Simulator:
         self.TS = np.zeros((n, N_TURB))
         self.W20 = np.full(n, self.turbulence_w20)
         self.FC = np.zeros((n, 3))
+        self.WT = np.zeros((n, 3))              # the local wind of the last frame, turbulence included
         self.t = np.zeros(n)
         self._all_rows = np.ones(n, dtype=bool)
 
@@ -149,7 +151,7 @@ class Simulator:
         else:
             noise = self._no_noise
         advance(self.X, self.B, commands, self.W, self.TS, noise, self.W20, self.rates, self.frame_skip,
-                self.P, *self.model.tables, self.FC, mask)
+                self.P, *self.model.tables, self.FC, self.WT, mask)
         if active is None:
             self.t += self.frame_skip * DT
         else:
@@ -174,6 +176,7 @@ class Simulator:
         x[15:18] += wind                      # the trim is air-relative; ground velocity adds the wind
         self.X[i] = x
         self.W[i] = wind
+        self.WT[i] = wind
         self.B[i] = 0.0
         self.TS[i] = 0.0
         self.t[i] = 0.0

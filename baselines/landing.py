@@ -1,0 +1,148 @@
+"""Precision landing guidance on `Parafoil9DOF-LandingZone-v0` (design: docs/GUIDANCE.md).
+
+Energy management in the manner of the T-approach (T. Jann, AIAA 2005-1642): home on an
+energy-management point (EMP) downwind of the target (a final leg of `min_leg_m` to
+`final_leg_m`, as long as the height allows), loiter around it while
+there is more height than the final approach needs, then fly the final approach into the
+wind. The loiter (or the way to it) is left as soon as one more loop would leave the canopy
+below the final's planned glide (with the turn onto it), so that the final starts with at most
+one loop of excess height. On final the symmetric brake controls the glide slope: at every step the
+pre-stall brake whose ground glide ratio (from the model's glide polar and the wind estimate)
+carries the canopy from its height to the flare point, planned at `plan_brake` so that the
+brake can both stretch and steepen the glide; height beyond what full pre-stall brake can
+burn is burnt by S-turns (course offsets of up to `s_turn_deg`, alternating every
+`s_turn_period_s`). The heading loop (NDI, `baselines.ndi`) flies ground
+courses, crab-corrected for the wind. At `flare_height_m` of payload height the brakes go to
+`flare_brake` (the flare), timed from the model (docs/GUIDANCE.md measures it).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from baselines.glide_polar import glide_polar
+from baselines.policies import _EnginePolicy, heading_for_course, orbit_heading
+
+HOMING, LOITER, FINAL, FLARE = range(4)
+PHASES = ("homing", "loiter", "final", "flare")
+
+
+class PrecisionLandingPolicy(_EnginePolicy):
+    """Energy management, glide-slope control on a final into the wind, and a flare.
+
+    `wind`: "estimated" (from the sensors' wind triangle) or "oracle" (the environment's
+    steady wind: an upper reference). `flare_height_m=None` switches the flare off."""
+
+    def __init__(self, env, variant="best", wind="estimated", final_leg_m=200.0, min_leg_m=120.0, loiter_radius_m=40.0,
+                 plan_brake=0.5, turn_rate=0.26, turn_sink=5.7, margin_m=10.0, flare_height_m=4.0,
+                 flare_brake=1.0, flare_lead_m=8.0, capture_m=25.0, loiter_rate=0.2, align_deg=30.0,
+                 s_turn_deg=75.0, s_turn_period_s=12.0, turn_radius_m=33.0):
+        super().__init__(env, variant, wind)
+        self.polar = glide_polar(self.engine.sim.model)
+        self.final_leg_m, self.min_leg_m = final_leg_m, min_leg_m
+        self.loiter_radius_m, self.plan_brake = loiter_radius_m, plan_brake
+        self.turn_rate, self.turn_sink, self.margin_m = turn_rate, turn_sink, margin_m
+        self.flare_height_m, self.flare_brake, self.flare_lead_m = flare_height_m, flare_brake, flare_lead_m
+        self.capture_m, self.loiter_rate, self.align = capture_m, loiter_rate, math.radians(align_deg)
+        self.s_turn, self.s_turn_period_s = math.radians(s_turn_deg), s_turn_period_s
+        self.turn_radius_m = turn_radius_m
+        n = self.engine.n
+        self.phase = np.full(n, HOMING)
+        self.downwind = np.zeros((n, 2))
+        self.final_course = np.zeros(n)
+        self.leg = np.full(n, final_leg_m)
+
+    def start_episode(self, i):
+        self.phase[i] = HOMING
+        self.leg[i] = self.final_leg_m
+
+    def _downwind(self, i, x, target, wind):
+        """Unit vector from the target to the EMP: downwind, or back toward the release in calm air."""
+        speed = math.hypot(wind[0], wind[1])
+        if speed > 0.5:
+            return wind[0] / speed, wind[1] / speed
+        away = max(math.hypot(x[0] - target[0], x[1] - target[1]), 1e-6)
+        return (x[0] - target[0]) / away, (x[1] - target[1]) / away
+
+    def _ratio_at(self, brake, tailwind):
+        return float(np.interp(brake, self.polar.brakes, self.polar.glide_ratio(tailwind)))
+
+    def _flare_point(self, target, into_wind):
+        """Where the flare starts: `flare_lead_m` short of the target along the final course."""
+        return target[0] - self.flare_lead_m * into_wind[0], target[1] - self.flare_lead_m * into_wind[1]
+
+    def controls(self, i, ctl):
+        e = self.engine
+        x, wind, target = e.sim.X[i], self.wind(i), e.target(i)
+        height = e.metric("payload_height_m")[i]
+        if self.phase[i] != FINAL and self.phase[i] != FLARE:
+            self.downwind[i] = self._downwind(i, x, target, wind)
+        down = self.downwind[i]
+        into = (-down[0], -down[1])
+        aim = self._flare_point(target, into)
+        dn, de = aim[0] - x[0], aim[1] - x[1]
+        dist = math.hypot(dn, de)
+        course_to_aim = math.atan2(de, dn)
+        tail = (wind[0] * dn + wind[1] * de) / max(dist, 1e-6)
+        # height the final needs from here: the glide at the planned brake plus the turn onto the course
+        turn = abs(math.remainder(course_to_aim - x[8], 2 * math.pi))
+        flare = self.flare_height_m or 0.0
+        glide = dist / max(self._ratio_at(self.plan_brake, tail), 0.3) + flare + self.margin_m
+        # a turn onto the course: its extra sink, and the ground it loses (a half circle when reversing)
+        turn_cost = (turn / self.turn_rate * (self.turn_sink - self.polar.sink[0])
+                     + 2.0 * self.turn_radius_m * (1.0 - math.cos(0.5 * turn)) / max(self._ratio_at(0.0, tail), 0.3))
+        # a loiter circle the canopy can hold downwind (ground speed / radius below `loiter_rate`), and
+        # the height one loop of it costs
+        speed = math.hypot(wind[0], wind[1])
+        radius = max(self.loiter_radius_m, (self.polar.airspeed_h[0] + speed) / self.loiter_rate)
+        loop_loss = 2.0 * math.pi * radius / self.polar.airspeed_h[0] * self.polar.sink[0] * 1.1
+        # the EMP: a final leg as long as the height allows (min_leg_m to final_leg_m) on the way there,
+        # fixed once loitering; via_emp is the height the way through it needs (there, a reversal, back)
+        reversal = math.pi / self.turn_rate * (self.turn_sink - self.polar.sink[0]) + flare + self.margin_m
+        back = max(self._ratio_at(self.plan_brake, -speed), 0.3)
+        for _ in range(3 if self.phase[i] == HOMING else 1):
+            emp = (target[0] + self.leg[i] * down[0], target[1] + self.leg[i] * down[1])
+            en, ee = emp[0] - x[0], emp[1] - x[1]
+            to_emp = math.hypot(en, ee)
+            there = to_emp / max(self._ratio_at(0.0, (wind[0] * en + wind[1] * ee) / max(to_emp, 1e-6)), 0.3)
+            if self.phase[i] == HOMING:
+                self.leg[i] = min(max((height - there - reversal) * back, self.min_leg_m), self.final_leg_m)
+        via_emp = there + self.leg[i] / back + reversal
+        if self.flare_height_m is not None and height <= self.flare_height_m:
+            self.phase[i] = FLARE
+        elif self.phase[i] != FINAL and (height - loop_loss <= glide + turn_cost
+                                         or self.phase[i] == HOMING and height <= via_emp):
+            self.phase[i] = FINAL
+        elif self.phase[i] == FINAL and height > (dist / max(self._ratio_at(self.polar.brakes[-1], tail), 0.3)
+                                                  + flare + turn_cost + loop_loss + self.margin_m):
+            self.phase[i] = LOITER              # more height than S-turns can burn: one more loop
+        elif self.phase[i] == HOMING and math.hypot(x[0] - emp[0], x[1] - emp[1]) < radius:
+            self.phase[i] = LOITER
+        phase = self.phase[i]
+        if phase == FLARE:
+            delta_s, course = self.flare_brake, self.final_course[i]
+        elif phase == FINAL:
+            if dist > self.capture_m:               # close in, hold the course rather than chase the point
+                self.final_course[i] = course_to_aim
+            above = max(height - flare - turn_cost, 1.0)
+            ratio = dist / above
+            if turn > self.align and dist > self.capture_m:     # still turning onto the course: no brake
+                delta_s = 0.0
+            else:
+                delta_s = self.polar.brake_for_ratio(ratio, tail) if dist > 1.0 else self.polar.brakes[-1]
+            steepest = self._ratio_at(self.polar.brakes[-1], tail)
+            course = self.final_course[i]
+            if ratio < steepest and dist > self.capture_m:      # too high for the brake: S-turns
+                # flying at an offset theta from the course, progress is cos(theta) of the path
+                weave = min(math.acos(min(1.0, ratio / steepest)), self.s_turn)
+                side = 1.0 if (e.sim.t[i] // self.s_turn_period_s) % 2 == 0 else -1.0
+                course = course + side * weave
+        elif phase == LOITER:
+            delta_s, course = 0.0, orbit_heading(x, emp, radius, 0.05)
+        else:
+            delta_s, course = 0.0, math.atan2(emp[1] - x[1], emp[0] - x[0])
+        airspeed_h = float(np.interp(min(delta_s, self.polar.brakes[-1]), self.polar.brakes, self.polar.airspeed_h))
+        ctl.delta_s = delta_s
+        return delta_s, ctl.command(x, psi_cmd=heading_for_course(course, wind, airspeed_h), wind=wind)

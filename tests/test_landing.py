@@ -1,0 +1,60 @@
+"""Precision-landing pieces: the glide polar, the wind estimator, the guidance on a few drops."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import parafoil_env  # noqa: F401
+from baselines.glide_polar import glide_polar
+from baselines.landing import PrecisionLandingPolicy
+from baselines.wind_estimate import WindEstimator, measure
+from parafoil_env import ParafoilModel
+
+LANDING = "Parafoil9DOF-LandingZone-v0"
+
+
+def test_glide_polar_spans_the_pre_stall_branch_and_inverts():
+    polar = glide_polar(ParafoilModel())
+    ratio = polar.glide_ratio(0.0)
+    assert ratio[0] == pytest.approx(1 / np.tan(np.radians(19.26)), rel=2e-3)      # the zero-brake trim
+    assert np.all(np.diff(ratio) < 0) and ratio[-1] < 1.8                         # brake steepens the glide
+    for brake in (0.1, 0.35, 0.6):
+        r = np.interp(brake, polar.brakes, polar.glide_ratio(-2.0))
+        assert polar.brake_for_ratio(r, -2.0) == pytest.approx(brake, abs=1e-9)
+    assert polar.brake_for_penetration(4.0)[0] == 1.0                             # the stalled glide: 4.9 m/s
+    assert polar.brake_for_penetration(9.0)[0] == pytest.approx(0.5)
+
+
+def test_wind_estimator_recovers_the_steady_wind_from_the_sensors():
+    calm = gym.make_vec(LANDING, num_envs=4, wind_speed=(3.0, 5.0), frame_skip=5)
+    calm.reset(seed=1)
+    calm.step(np.zeros((4, 2)))
+    steady = WindEstimator(4, 0.1)
+    assert np.allclose(steady.update(measure(calm.unwrapped.engine)), calm.unwrapped.engine.sim.W, atol=1e-12)
+    env = gym.make_vec(LANDING, num_envs=16, wind_speed=(3.0, 5.0), turbulence_w20=7.7, frame_skip=5)
+    env.reset(seed=0)
+    engine = env.unwrapped.engine
+    estimator = WindEstimator(16, engine.dt, tau_s=10.0)
+    raw, filtered = [], []
+    for _ in range(600):                                                          # 60 s
+        env.step(np.zeros((16, 2)))
+        estimator.update(measure(engine))
+        raw.append(np.linalg.norm(measure(engine) - engine.sim.W, axis=1))
+        filtered.append(np.linalg.norm(estimator.estimate - engine.sim.W, axis=1))
+    late = slice(300, None)
+    # the fast part of the gusts is filtered out; their slow part is wind the canopy really meets
+    assert np.mean(filtered[late]) < 0.85 * np.mean(raw[late]) and np.mean(filtered[late]) < 1.5
+
+
+def test_precision_landing_lands_near_the_target_in_steady_wind():
+    env = gym.make_vec(LANDING, num_envs=8, autoreset_mode="SAME_STEP", frame_skip=5)
+    policy = PrecisionLandingPolicy(env)
+    obs, _ = env.reset(seed=100_000)
+    misses, done = np.full(8, np.nan), np.zeros(8, dtype=bool)
+    while not done.all():
+        action, _ = policy.predict(obs)
+        obs, _, term, trunc, info = env.step(action)
+        for i in np.flatnonzero((term | trunc) & ~done):
+            misses[i] = info["final_info"]["distance_m"][i]
+            done[i] = True
+    assert np.median(misses) < 15.0 and np.percentile(misses, 75) < 40.0
