@@ -38,7 +38,7 @@ class PrecisionLandingPolicy(_EnginePolicy):
     def __init__(self, env, variant="best", wind="estimated", final_leg_m=200.0, min_leg_m=120.0, loiter_radius_m=40.0,
                  plan_brake=0.5, turn_rate=0.26, turn_sink=5.7, margin_m=10.0, flare_height_m=4.0,
                  flare_brake=1.0, flare_lead_m=8.0, capture_m=25.0, loiter_rate=0.2, align_deg=30.0,
-                 s_turn_deg=75.0, s_turn_period_s=12.0, turn_radius_m=33.0):
+                 s_turn_deg=60.0, s_turn_period_s=12.0, turn_radius_m=33.0):
         super().__init__(env, variant, wind)
         self.polar = glide_polar(self.engine.sim.model)
         self.final_leg_m, self.min_leg_m = final_leg_m, min_leg_m
@@ -112,12 +112,13 @@ class PrecisionLandingPolicy(_EnginePolicy):
         via_emp = there + self.leg[i] / back + reversal
         if self.flare_height_m is not None and height <= self.flare_height_m:
             self.phase[i] = FLARE
-        elif self.phase[i] != FINAL and (height - loop_loss <= glide + turn_cost
-                                         or self.phase[i] == HOMING and height <= via_emp):
+        elif (self.phase[i] == HOMING and height <= via_emp
+              or self.phase[i] == LOITER and height - loop_loss <= glide + turn_cost):
             self.phase[i] = FINAL
-        elif self.phase[i] == FINAL and height > (dist / max(self._ratio_at(self.polar.brakes[-1], tail), 0.3)
-                                                  + flare + turn_cost + loop_loss + self.margin_m):
-            self.phase[i] = LOITER              # more height than S-turns can burn: one more loop
+        elif (self.phase[i] == FINAL and height > via_emp + self.margin_m
+              and height - flare - self.margin_m > dist / (max(self._ratio_at(self.plan_brake, tail), 0.3)
+                                                         * math.cos(self.s_turn))):
+            self.phase[i] = HOMING              # more height than S-turns can burn: back through the EMP
         elif self.phase[i] == HOMING and math.hypot(x[0] - emp[0], x[1] - emp[1]) < radius:
             self.phase[i] = LOITER
         phase = self.phase[i]
