@@ -38,7 +38,7 @@ class PrecisionLandingPolicy(_EnginePolicy):
     def __init__(self, env, variant="best", wind="estimated", final_leg_m=200.0, min_leg_m=120.0, loiter_radius_m=40.0,
                  plan_brake=0.5, turn_rate=0.26, turn_sink=5.7, margin_m=10.0, flare_height_m=4.0,
                  flare_brake=1.0, flare_lead_m=8.0, capture_m=25.0, loiter_rate=0.2, align_deg=30.0,
-                 s_turn_deg=60.0, s_turn_period_s=12.0, turn_radius_m=33.0):
+                 s_turn_deg=60.0, s_turn_period_s=12.0, turn_radius_m=33.0, efficiency_tau_s=8.0):
         super().__init__(env, variant, wind)
         self.polar = glide_polar(self.engine.sim.model)
         self.final_leg_m, self.min_leg_m = final_leg_m, min_leg_m
@@ -52,10 +52,14 @@ class PrecisionLandingPolicy(_EnginePolicy):
         self.phase = np.full(n, HOMING)
         self.downwind = np.zeros((n, 2))
         self.final_course = np.zeros(n)
+        self.efficiency = np.ones(n)            # made-good / polar glide ratio on final (turbulence, errors)
+        self.efficiency_gain = min(1.0, self.engine.dt / efficiency_tau_s)
+        self._efficiency = 1.0
         self.leg = np.full(n, final_leg_m)
 
     def start_episode(self, i):
         self.phase[i] = HOMING
+        self.efficiency[i] = 1.0
         self.leg[i] = self.final_leg_m
 
     def _downwind(self, i, x, target, wind):
@@ -67,7 +71,21 @@ class PrecisionLandingPolicy(_EnginePolicy):
         return (x[0] - target[0]) / away, (x[1] - target[1]) / away
 
     def _ratio_at(self, brake, tailwind):
-        return float(np.interp(brake, self.polar.brakes, self.polar.glide_ratio(tailwind)))
+        """The ground glide ratio the current row can expect: the polar's times its learnt efficiency."""
+        return float(np.interp(brake, self.polar.brakes, self.polar.glide_ratio(tailwind))) * self._efficiency
+
+    def _learn_efficiency(self, i, x, wind):
+        """In straight flight, low-pass the measured ground glide ratio over the polar's prediction for
+        the brake and the wind estimate (turbulence and model errors show as an efficiency below 1)."""
+        if abs(x[14]) > 0.05 or x[17] < 0.5:
+            return
+        brake = min(self.engine.sim.B[i, 0], self.polar.brakes[-1])
+        speed_h = float(np.interp(brake, self.polar.brakes, self.polar.airspeed_h))
+        sink = float(np.interp(brake, self.polar.brakes, self.polar.sink))
+        predicted = math.hypot(speed_h * math.cos(x[8]) + wind[0], speed_h * math.sin(x[8]) + wind[1]) / sink
+        made_good = math.hypot(x[15], x[16]) / x[17]
+        ratio = min(max(made_good / max(predicted, 0.1), 0.5), 1.5)
+        self.efficiency[i] += self.efficiency_gain * (ratio - self.efficiency[i])
 
     def _flare_point(self, target, into_wind):
         """Where the flare starts: `flare_lead_m` short of the target along the final course."""
@@ -77,6 +95,8 @@ class PrecisionLandingPolicy(_EnginePolicy):
         e = self.engine
         x, wind, target = e.sim.X[i], self.wind(i), e.target(i)
         height = e.metric("payload_height_m")[i]
+        self._learn_efficiency(i, x, wind)
+        self._efficiency = self.efficiency[i]
         if self.phase[i] != FINAL and self.phase[i] != FLARE:
             self.downwind[i] = self._downwind(i, x, target, wind)
         down = self.downwind[i]
@@ -128,7 +148,7 @@ class PrecisionLandingPolicy(_EnginePolicy):
             if dist > self.capture_m:               # close in, hold the course rather than chase the point
                 self.final_course[i] = course_to_aim
             above = max(height - flare - turn_cost, 1.0)
-            ratio = dist / above
+            ratio = dist / above / self.efficiency[i]
             if turn > self.align and dist > self.capture_m:     # still turning onto the course: no brake
                 delta_s = 0.0
             else:
