@@ -113,7 +113,9 @@ def table_row(name, rows, task):
     return name, cells
 
 
-def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_skip=FRAME_SKIP):
+def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_skip=FRAME_SKIP, base_seed=BASE_SEED,
+              baselines_only=False):
+    """Per-episode rows of every controller on the same scenarios (seeds base_seed, base_seed + 1, ...)."""
     results = {}
     for env_id in env_ids:
         task = task_for(env_id).name
@@ -121,13 +123,13 @@ def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_sk
             key = f"{env_id}|{condition}"
             entry = results[key] = {"controllers": {}, "rl": {}}
             for name, make in analytic_controllers(env_id).items():
-                entry["controllers"][name] = evaluate(env_id, make, condition, n_episodes, BASE_SEED, frame_skip)
+                entry["controllers"][name] = evaluate(env_id, make, condition, n_episodes, base_seed, frame_skip)
             ref = score(entry["controllers"][reference_name(env_id)], PRIMARY[task], task)
-            for algo in ("ppo", "sac"):
+            for algo in () if baselines_only else ("ppo", "sac"):
                 per_seed, wins = [], []
                 for label, model, norm in find_models(runs, algo, env_id, seeds, pretrained):
                     ctl = SB3Controller(algo, model, norm)
-                    rows = evaluate(env_id, lambda env, c=ctl: c, condition, n_episodes, BASE_SEED, frame_skip)
+                    rows = evaluate(env_id, lambda env, c=ctl: c, condition, n_episodes, base_seed, frame_skip)
                     entry["controllers"][label] = rows
                     s = score(rows, PRIMARY[task], task)
                     per_seed.append(s)
@@ -144,8 +146,8 @@ def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_sk
 HEIGHT_LOSS_LIMIT_S = task_for("height_loss").max_episode_seconds
 
 
-def markdown(results, n_episodes):
-    lines = [f"Each row: mean over {n_episodes} fixed scenarios (seeds {BASE_SEED}...). RL rows per training seed; "
+def markdown(results, n_episodes, base_seed=BASE_SEED):
+    lines = [f"Each row: mean over {n_episodes} fixed scenarios (seeds {base_seed}...). RL rows per training seed; "
              "the IQM line pools seeds x scenarios of the primary score (lower is better; height loss: time to "
              f"lose the height, failures counted as {HEIGHT_LOSS_LIMIT_S:g} s) with a 95% stratified-bootstrap "
              "interval, and "
@@ -216,21 +218,22 @@ def learning_curves(runs, env_ids, seeds, path):
     plt.close(fig)
 
 
-def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_SKIP):
+def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_SKIP, base_seed=BASE_SEED,
+                      baselines_only=False):
     """Ground tracks (and heading for the heading task) of every controller on scenario 0."""
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, len(env_ids), figsize=(5.5 * len(env_ids), 5), squeeze=False)
     for ax, env_id in zip(axes[0], env_ids, strict=True):
         makers = dict(analytic_controllers(env_id))
-        for algo in ("ppo", "sac"):
+        for algo in () if baselines_only else ("ppo", "sac"):
             for label, model, norm in find_models(runs, algo, env_id, seeds, pretrained)[:1]:
                 ctl = SB3Controller(algo, model, norm)
                 makers[label] = lambda env, c=ctl: c
         for name, make in makers.items():
             env = make_eval_env(env_id, 1, "nominal", frame_skip)
             ctl = make(env)
-            obs, info = env.reset(seed=BASE_SEED)
+            obs, info = env.reset(seed=base_seed)
             track = [info["state"][0, :3].copy()]
             while True:
                 action, _ = ctl.predict(obs)
@@ -244,7 +247,7 @@ def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_S
         target = env.unwrapped.engine.target(0)
         if target is not None:
             ax.plot(target[1], target[0], "k*", ms=12, label="target / zone centre")
-        ax.set_title(f"{task_for(env_id).short_name()}, scenario {BASE_SEED}")
+        ax.set_title(f"{task_for(env_id).short_name()}, scenario {base_seed}")
         ax.set_xlabel("east (m)")
         ax.set_ylabel("north (m)")
         ax.axis("equal")
@@ -287,6 +290,9 @@ def main(argv=None):
                         help="copy the best seed per task and algorithm to agents/pretrained/")
     parser.add_argument("--env", nargs="+", default=list(ENV_IDS.values()), help="environment ids")
     parser.add_argument("--conditions", nargs="+", default=list(CONDITIONS), choices=list(CONDITIONS))
+    parser.add_argument("--base-seed", type=int, default=BASE_SEED,
+                        help=f"first scenario seed (default {BASE_SEED}; another value gives unseen scenarios)")
+    parser.add_argument("--baselines-only", action="store_true", help="only the analytic controllers (no RL)")
     args = parser.parse_args(argv)
     import matplotlib
 
@@ -303,15 +309,18 @@ def main(argv=None):
             for algo, steps in (("ppo", 4096), ("sac", 600)):
                 train(algo, env_id, steps, 0, None, None, f"{args.runs}/{run_name(algo, env_id, 0)}",
                       progress_bar=False, checkpoint_freq=10**9)
-    results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained)
+    results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained,
+                        base_seed=args.base_seed, baselines_only=args.baselines_only)
     (args.out / "benchmark.json").write_text(json.dumps(results, indent=1, default=float))
-    table = markdown(results, args.episodes)
-    times = "" if args.pretrained else "\n## Training runs\n\n" + training_times(args.runs, args.env, args.seeds)
+    table = markdown(results, args.episodes, args.base_seed)
+    times = "" if args.pretrained or args.baselines_only else \
+        "\n## Training runs\n\n" + training_times(args.runs, args.env, args.seeds)
     (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{table}\nEvaluation time {time.time() - started:.0f} s.\n"
                                            + times)
-    if not args.pretrained:
+    if not (args.pretrained or args.baselines_only):
         learning_curves(args.runs, args.env, args.seeds, args.out / "learning_curves.png")
-    trajectory_figure(args.env, args.runs, args.seeds, args.pretrained, args.out / "benchmark_trajectories.png")
+    trajectory_figure(args.env, args.runs, args.seeds, args.pretrained, args.out / "benchmark_trajectories.png",
+                      base_seed=args.base_seed, baselines_only=args.baselines_only)
     if args.export_pretrained and not args.quick:
         export_pretrained(results, args.runs, args.seeds)
     print(table)

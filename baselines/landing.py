@@ -38,7 +38,8 @@ class PrecisionLandingPolicy(_EnginePolicy):
     def __init__(self, env, variant="best", wind="estimated", final_leg_m=200.0, min_leg_m=120.0, loiter_radius_m=40.0,
                  plan_brake=0.5, turn_rate=0.26, turn_sink=5.7, margin_m=10.0, flare_height_m=4.0,
                  flare_brake=1.0, flare_lead_m=8.0, capture_m=25.0, loiter_rate=0.2, align_deg=30.0,
-                 s_turn_deg=60.0, s_turn_period_s=12.0, turn_radius_m=33.0, efficiency_tau_s=8.0):
+                 s_turn_deg=60.0, s_turn_period_s=12.0, turn_radius_m=33.0, efficiency_tau_s=8.0,
+                 gust_penalty=0.11):
         super().__init__(env, variant, wind)
         self.polar = glide_polar(self.engine.sim.model)
         self.final_leg_m, self.min_leg_m = final_leg_m, min_leg_m
@@ -55,6 +56,7 @@ class PrecisionLandingPolicy(_EnginePolicy):
         self.efficiency = np.ones(n)            # made-good / polar glide ratio on final (turbulence, errors)
         self.efficiency_gain = min(1.0, self.engine.dt / efficiency_tau_s)
         self._efficiency = 1.0
+        self.gust_penalty = gust_penalty        # expected glide loss per m/s of gust RMS (turbulence margin)
         self.leg = np.full(n, final_leg_m)
 
     def start_episode(self, i):
@@ -84,7 +86,7 @@ class PrecisionLandingPolicy(_EnginePolicy):
         sink = float(np.interp(brake, self.polar.brakes, self.polar.sink))
         predicted = math.hypot(speed_h * math.cos(x[8]) + wind[0], speed_h * math.sin(x[8]) + wind[1]) / sink
         made_good = math.hypot(x[15], x[16]) / x[17]
-        ratio = min(max(made_good / max(predicted, 0.1), 0.5), 1.5)
+        ratio = min(max(made_good / max(predicted, 0.1), 0.5), 1.0)      # lift is not to be counted on
         self.efficiency[i] += self.efficiency_gain * (ratio - self.efficiency[i])
 
     def _flare_point(self, target, into_wind):
@@ -96,7 +98,7 @@ class PrecisionLandingPolicy(_EnginePolicy):
         x, wind, target = e.sim.X[i], self.wind(i), e.target(i)
         height = e.metric("payload_height_m")[i]
         self._learn_efficiency(i, x, wind)
-        self._efficiency = self.efficiency[i]
+        self._efficiency = min(self.efficiency[i], 1.0 - self.gust_penalty * self.estimator.gust_sigma[i])
         if self.phase[i] != FINAL and self.phase[i] != FLARE:
             self.downwind[i] = self._downwind(i, x, target, wind)
         down = self.downwind[i]

@@ -22,12 +22,19 @@ def measure(engine):
 
 
 class WindEstimator:
-    """First-order low-pass of the wind-triangle measurement, per row; restarted per episode."""
+    """First-order low-pass of the wind-triangle measurement, per row; restarted per episode.
+    `gust_sigma` (N,) is the RMS of the measurement about the estimate (horizontal), the same
+    low-pass applied to its square: how turbulent the air is."""
 
     def __init__(self, n, dt, tau_s=10.0):
         self.alpha = min(1.0, dt / tau_s)
         self.estimate = np.zeros((n, 3))
+        self.gust_var = np.zeros(n)
         self.started = np.zeros(n, dtype=bool)
+
+    @property
+    def gust_sigma(self):
+        return np.sqrt(self.gust_var)
 
     def restart(self, i):
         self.started[i] = False
@@ -36,6 +43,9 @@ class WindEstimator:
         """Take one measurement per row (N, 3); a restarted row starts from its first measurement."""
         fresh = ~self.started
         self.estimate[fresh] = measured[fresh]
-        self.estimate[~fresh] += self.alpha * (measured[~fresh] - self.estimate[~fresh])
+        self.gust_var[fresh] = 0.0
+        deviation = measured - self.estimate
+        self.gust_var[~fresh] += self.alpha * (np.sum(deviation[~fresh, :2] ** 2, axis=1) - self.gust_var[~fresh])
+        self.estimate[~fresh] += self.alpha * deviation[~fresh]
         self.started[:] = True
         return self.estimate

@@ -10,6 +10,7 @@ true steady wind) finds unreachable.
 """
 
 import argparse
+import math
 
 import gymnasium as gym
 import numpy as np
@@ -54,13 +55,57 @@ def drops(condition, kwargs, n, base_seed):
             "vz": vz.mean(), "vh": vh.mean(), "success": ok.mean(), "unreachable": lost}
 
 
+def approach_figure(path, seeds=(100_003, 100_007, 100_012), base_seed=100_000):
+    """Plan view and height against distance to the target of three drops, still air and in wind."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(11, 9))
+    for col, (label, condition) in enumerate((("steady wind 0-5 m/s, no turbulence", "nominal"),
+                                              ("wind 0-5 m/s + Dryden W20 7.7 m/s", "wind+turbulence"))):
+        for seed in seeds:
+            env = gym.make_vec(LANDING, num_envs=1, autoreset_mode="SAME_STEP", frame_skip=5,
+                               **CONDITIONS[condition])
+            policy = PrecisionLandingPolicy(env)
+            obs, info = env.reset(seed=seed)
+            track, done = [info["state"][0, :3].copy()], False
+            while not done:
+                action, _ = policy.predict(obs)
+                obs, _, term, trunc, info = env.step(action)
+                done = bool(term[0] or trunc[0])
+                track.append((info["final_info"]["state"] if done else info["state"])[0, :3].copy())
+            track = np.array(track)
+            wind = env.unwrapped.engine.sim.W[0]
+            line, = axes[0, col].plot(track[:, 1], track[:, 0], lw=1.0,
+                                      label=f"seed {seed}, wind {math.hypot(wind[0], wind[1]):.1f} m/s")
+            axes[0, col].annotate("", xy=(track[0, 1] + 40 * wind[1], track[0, 0] + 40 * wind[0]),
+                                  xytext=(track[0, 1], track[0, 0]), arrowprops={"color": line.get_color()})
+            axes[1, col].plot(np.hypot(track[:, 0], track[:, 1]), -track[:, 2], lw=1.0, color=line.get_color())
+        axes[0, col].plot(0, 0, "k*", ms=12)
+        axes[0, col].add_patch(plt.Circle((0, 0), 50.0, fill=False, ls="--", color="k"))
+        axes[0, col].set(title=label, xlabel="east (m)", ylabel="north (m)", aspect="equal")
+        axes[1, col].set(xlabel="distance to the target (m)", ylabel="height of the joint (m)")
+        axes[0, col].legend(fontsize=8)
+        for ax in axes[:, col]:
+            ax.grid(alpha=0.3)
+    fig.suptitle("Precision-landing guidance: plan view (arrows: wind, 40 s of drift) and height profile")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--drops", type=int, default=200)
     parser.add_argument("--base-seed", type=int, default=100_000)
     parser.add_argument("--conditions", nargs="+", default=["nominal", "wind+turbulence"], choices=list(CONDITIONS))
     parser.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
+    parser.add_argument("--figure", help="also write the approach figure (plan view, height profile) here")
     args = parser.parse_args()
+    if args.figure:
+        approach_figure(args.figure)
     print(f"{args.drops} drops per row, scenario seeds {args.base_seed}...")
     print("| guidance | condition | CEP50 (m) | CEP90 (m) | CEP99 (m) | touchdown vz (m/s) | touchdown vh (m/s) | "
           "success (50 m) | unreachable releases |")
