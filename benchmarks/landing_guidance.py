@@ -103,9 +103,22 @@ def main():
     parser.add_argument("--conditions", nargs="+", default=["nominal", "wind+turbulence"], choices=list(CONDITIONS))
     parser.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
     parser.add_argument("--figure", help="also write the approach figure (plan view, height profile) here")
+    parser.add_argument("--flare-sweep", action="store_true",
+                        help="instead: touchdown speeds and misses for flare heights and brakes (estimated wind)")
     args = parser.parse_args()
     if args.figure:
         approach_figure(args.figure)
+    if args.flare_sweep:
+        print(f"{args.drops} drops per row, scenario seeds {args.base_seed}...")
+        print("| flare | condition | CEP50 (m) | CEP90 (m) | touchdown vz (m/s) | touchdown vh (m/s) |")
+        print("|---|---|---:|---:|---:|---:|")
+        for condition in args.conditions:
+            for height, brake in ((None, 1.0), (2.0, 1.0), (4.0, 1.0), (6.0, 1.0), (8.0, 1.0), (4.0, 0.6), (6.0, 0.6)):
+                r = drops(condition, {"flare_height_m": height, "flare_brake": brake}, args.drops, args.base_seed)
+                label = "none" if height is None else f"{height:g} m, brake {brake:g}"
+                cells = f"{r['cep50']:.1f} | {r['cep90']:.1f} | {r['vz']:.2f} | {r['vh']:.2f}"
+                print(f"| {label} | {condition} | {cells} |", flush=True)
+        return
     print(f"{args.drops} drops per row, scenario seeds {args.base_seed}...")
     print("| guidance | condition | CEP50 (m) | CEP90 (m) | CEP99 (m) | touchdown vz (m/s) | touchdown vh (m/s) | "
           "success (50 m) | unreachable releases |")
