@@ -23,13 +23,13 @@ import math
 import numpy as np
 
 from baselines.glide_polar import glide_polar
-from baselines.policies import _EnginePolicy, heading_for_course, orbit_heading
+from baselines.policies import EnginePolicy, heading_for_course, orbit_heading
 
 HOMING, LOITER, FINAL, FLARE = range(4)
 PHASES = ("homing", "loiter", "final", "flare")
 
 
-class PrecisionLandingPolicy(_EnginePolicy):
+class PrecisionLandingPolicy(EnginePolicy):
     """Energy management, glide-slope control on a final into the wind, and a flare.
 
     `wind`: "estimated" (from the sensors' wind triangle) or "oracle" (the environment's

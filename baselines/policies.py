@@ -30,7 +30,7 @@ def _engine(env):
     raise TypeError(f"cannot find a parafoil engine in {env!r}")
 
 
-class _EnginePolicy:
+class EnginePolicy:
     """Common part: one NDI controller per sub-environment, a wind source, actions from
     (delta_s, delta_a). `wind`: "oracle" (the steady wind the environment draws, an ideal
     estimate) or "estimated" (`wind_estimate.WindEstimator` on the sensors' wind triangle)."""
@@ -72,7 +72,7 @@ class _EnginePolicy:
         raise NotImplementedError
 
 
-class NDIHeadingPolicy(_EnginePolicy):
+class NDIHeadingPolicy(EnginePolicy):
     """The paper's NDI heading law (Sec. VI) on `Parafoil9DOF-Heading-v0`.
 
     `variant`: a key of `baselines.ndi.VARIANTS` ("paper" assumes an ideal
@@ -98,7 +98,7 @@ def heading_for_course(course, wind, airspeed_h):
     return course - math.asin(min(max(cross / airspeed_h, -0.95), 0.95))
 
 
-class OrbitPolicy(_EnginePolicy):
+class OrbitPolicy(EnginePolicy):
     """Height-loss turn on `Parafoil9DOF-HeightLoss-v0`: orbit the zone centre at
     `radius_m` with the NDI heading loop, symmetric brake `delta_s` as a second lever
     (steeper descent in the stalled turn)."""
@@ -115,7 +115,7 @@ class OrbitPolicy(_EnginePolicy):
         return self.delta_s, ctl.command(x, psi_cmd=psi, wind=self.engine.sim.W[i])
 
 
-class LandingPolicy(_EnginePolicy):
+class LandingPolicy(EnginePolicy):
     """Landing-zone approach on `Parafoil9DOF-LandingZone-v0`: a T-approach in the
     manner of Jann (T. Jann, "Advanced Features for Autonomous Parafoil Guidance,
     Navigation and Control", AIAA 2005-1642): home on an energy-management point

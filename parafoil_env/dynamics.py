@@ -324,48 +324,37 @@ def rk4_batch(X, U, W, dt, P, knots, coef, levels, OUT, FC):
 
 
 @_jit
-def rk4_state(x, ds, da, dt, P, knots, coef, levels):
-    """One RK4 step of one state with held controls: (next state, Fc), or (None, None) when x is
-    not finite (the caller raises). The validated single-state `ParafoilModel.step`."""
-    for j in range(x.shape[0]):
-        if not math.isfinite(x[j]):
-            return None, None
-    u = np.empty((3, 2))
-    for s in range(3):
-        u[s, 0] = ds
-        u[s, 1] = da
-    out = np.empty(x.shape[0])
-    k = np.empty((4, x.shape[0]))
-    xs = np.empty(x.shape[0])
-    fc = np.empty(3)
-    fc[0], fc[1], fc[2] = rk4_one(x, u, np.zeros(3), dt, P[0], knots, coef, levels, k, xs, out)
-    return out, fc
-
-
-@_jit
-def rk4_advance(states, k, u, w, dt, P, knots, coef, levels):
-    """states[k + 1] = RK4 step of states[k] with stage controls u (3, 2); True if it is finite."""
-    kk = np.empty((4, states.shape[1]))
-    xs = np.empty(states.shape[1])
-    rk4_one(states[k], u, w, dt, P[0], knots, coef, levels, kk, xs, states[k + 1])
+def rk4_run(states, stages, w, dt, P, knots, coef, levels, FC):
+    """RK4 steps from states[0] under stage controls `stages` (n, 3, 2) into states[1:], the joint
+    force at each step's start into FC (n, 3); w (3,) steady wind, P one parameter row. Returns the
+    steps taken before a non-finite state (n when none), or -1 when states[0] is not finite."""
     for j in range(states.shape[1]):
-        if not math.isfinite(states[k + 1, j]):
-            return False
-    return True
-
-
-@_jit
-def rk4_trajectory(states, stages, w, dt, P, knots, coef, levels):
-    """Fill states[1:] from states[0] with RK4 steps under stage controls stages (n, 3, 2);
-    returns the number of steps taken before a non-finite state (n when none)."""
-    kk = np.empty((4, states.shape[1]))
+        if not math.isfinite(states[0, j]):
+            return -1
+    k4 = np.empty((4, states.shape[1]))
     xs = np.empty(states.shape[1])
     for k in range(stages.shape[0]):
-        rk4_one(states[k], stages[k], w, dt, P[0], knots, coef, levels, kk, xs, states[k + 1])
+        FC[k, 0], FC[k, 1], FC[k, 2] = rk4_one(states[k], stages[k], w, dt, P[0], knots, coef, levels, k4, xs,
+                                               states[k + 1])
         for j in range(states.shape[1]):
             if not math.isfinite(states[k + 1, j]):
                 return k
     return stages.shape[0]
+
+
+@_jit
+def rk4_state(x, ds, da, dt, P, knots, coef, levels):
+    """One RK4 step of one state under held controls in still air: (next state, Fc at the start,
+    `rk4_run`'s code: -1 when x is not finite). A thin wrapper: one call from Python."""
+    states = np.empty((2, x.shape[0]))
+    states[0] = x
+    stages = np.empty((1, 3, 2))
+    for s in range(3):
+        stages[0, s, 0] = ds
+        stages[0, s, 1] = da
+    fc = np.empty((1, 3))
+    code = rk4_run(states, stages, np.zeros(3), dt, P, knots, coef, levels, fc)
+    return states[1], fc[0], code
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

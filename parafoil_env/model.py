@@ -152,22 +152,17 @@ class ParafoilModel:
             check_controls((ds, da), self.delta_a_limit)
         if not (dt > 0 and dt < math.inf):
             raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
-        out, fc = dyn.rk4_state(x, ds, da, float(dt), self._P_rows, self._knots, self._coef, self._levels)
-        if out is None:
+        nxt, fc, code = dyn.rk4_state(x, ds, da, float(dt), self._P_rows, self._knots, self._coef, self._levels)
+        if code < 0:
             raise ValueError("state must be finite, got non-finite values")
-        return out, fc
+        return nxt, fc
 
-    def advance_into(self, states, k, stage_controls, wind, dt):
-        """states[k + 1] = one RK4 step of states[k] (validated rows of a `simulate` run, still air
-        or a steady `wind` (3,)); False if the new state is not finite."""
-        return dyn.rk4_advance(states, k, stage_controls, wind, dt, self._P_rows, self._knots, self._coef,
-                               self._levels)
-
-    def trajectory_into(self, states, stage_controls, wind, dt):
-        """Fill states[1:] from states[0] with RK4 steps under `stage_controls` (n, 3, 2), validated;
-        returns the steps taken before a non-finite state."""
-        return dyn.rk4_trajectory(states, stage_controls, wind, dt, self._P_rows, self._knots, self._coef,
-                                  self._levels)
+    def run_into(self, states, stage_controls, wind, dt, joint_force):
+        """RK4 steps from states[0] into states[1:] under `stage_controls` (n, 3, 2), in a steady `wind`
+        (3,), the joint force at each step's start into `joint_force` (n, 3): inputs already validated.
+        Returns the steps taken before a non-finite state (n when none), -1 if states[0] is not finite."""
+        return dyn.rk4_run(states, stage_controls, wind, dt, self._P_rows, self._knots, self._coef, self._levels,
+                           joint_force)
 
     def _rk4(self, x, stages, w, dt, single=False):
         """RK4 on validated rows (used by `step` and the environments)."""

@@ -100,12 +100,12 @@ def simulate(model, state0, control, duration, dt=DT, wind=None) -> Trajectory:
         stages[:, 1, 1] = np.interp(mid, control.times, control.delta_a)
         stages[:, 2, 0] = np.interp(t[:-1] + dt, control.times, control.delta_s)
         stages[:, 2, 1] = np.interp(t[:-1] + dt, control.times, control.delta_a)
-        taken = model.trajectory_into(states, stages, w, dt)
+        taken = model.run_into(states, stages, w, dt, np.empty((n, 3)))
         if taken < n:
             raise FloatingPointError(f"state diverged (non-finite) at t = {taken * dt + dt:.3f} s")
     else:
         limit = model.delta_a_limit
-        held = np.empty((3, 2))
+        held, fc = np.empty((1, 3, 2)), np.empty((1, 3))
         view = states.view()
         view.flags.writeable = False                       # the law sees each state, read-only
         for k in range(n):
@@ -121,8 +121,8 @@ def simulate(model, state0, control, duration, dt=DT, wind=None) -> Trajectory:
             if not (0.0 <= ds <= 1.0 and abs(da) <= limit):   # False for NaN too
                 check_controls((ds, da), limit)            # raises the clear ValueError
             controls[k, 0], controls[k, 1] = ds, da
-            held[:, 0], held[:, 1] = ds, da
-            if not model.advance_into(states, k, held, w, dt):
+            held[0, :, 0], held[0, :, 1] = ds, da
+            if model.run_into(states[k:k + 2], held, w, dt, fc) < 1:
                 raise FloatingPointError(f"state diverged (non-finite) at t = {t + dt:.3f} s")
         controls[n] = controls[n - 1]                      # a feedback law is not called again
     return Trajectory(t=np.arange(n + 1) * dt, states=states, controls=controls,

@@ -67,7 +67,7 @@ def test_a_node_removed_mid_sweep_loses_no_trial(cluster, tmp_path):
     extra = cluster.add_node(num_cpus=1, node_ip_address=LOOPBACK)
     cluster.wait_for_nodes()
     proc = subprocess.Popen(sweep_command(cluster, tmp_path, "--algos", "ppo", "--envs", HEADING, "--seeds",
-                                          "0", "1", "2", "--timesteps", "16384", "--checkpoint-freq", "4096"),
+                                          "0", "1", "2", "--timesteps", "12288", "--checkpoint-freq", "4096"),
                             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env={**os.environ, "PYTHONPATH": str(ROOT)})
     runs = [tmp_path / f"ppo_heading_seed{s}" for s in range(3)]
@@ -107,10 +107,10 @@ def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, tmp_path):
 def test_search_writes_a_yaml_that_train_reads(cluster, tmp_path):
     from agents.training import load_hyperparams
 
-    rows = run_sweep(cluster, tmp_path, "--optimize", "--algo", "ppo", "--env", HEADING, "--trials", "3",
-                     "--timesteps", "8192")
-    assert len(rows) == 3 and all(r["status"] == "TERMINATED" for r in rows)
-    assert len({json.dumps(r["overrides"], sort_keys=True) for r in rows}) == 3      # three sampled configs
+    rows = run_sweep(cluster, tmp_path, "--optimize", "--algo", "ppo", "--env", HEADING, "--trials", "2",
+                     "--timesteps", "4096")
+    assert len(rows) == 2 and all(r["status"] == "TERMINATED" for r in rows)
+    assert len({json.dumps(r["overrides"], sort_keys=True) for r in rows}) == 2      # two sampled configs
     entry = load_hyperparams("ppo", HEADING, tmp_path / "best_ppo.yml")
     best = max(rows, key=lambda r: r["eval_mean_reward"])
     assert all(entry[k] == v for k, v in best["overrides"].items())

@@ -48,6 +48,8 @@ N_COMMON = len(COMMON_OBS)
 # the target or zone centre of the tasks that have one (`Engine.target` reads these names)
 TARGET_VARS = (Column("target_north_m", "target (zone centre), north, m"),
                Column("target_east_m", "target (zone centre), east, m"))
+REGION_VAR = Column("region_radius_m", "distance from the target (zone centre) that ends the episode, m")
+DISTANCE_METRIC = Column("distance_m", "horizontal distance of the joint from the target (zone centre), m")
 
 
 def task_schema(task_vars, metrics, terms, obs):
@@ -174,10 +176,6 @@ class Task:
     @classmethod
     def vector_env_class(cls):
         return cls.env_id.split("-")[1] + "VectorEnv"
-
-    @property
-    def obs_dim(self):
-        return len(self.schema.obs)
 
     @classmethod
     def observation_space(cls):

@@ -11,11 +11,9 @@ from parafoil_env.envs.tasks.base import Task
 
 SCHEMA = base.task_schema(
     task_vars=[*base.TARGET_VARS, Column("target_height_m", "height to come down to, m"),
-               Column("radius_m", "success radius about the centre, m"),
-               Column("region_radius_m", "distance from the centre that ends the episode, m"),
+               Column("radius_m", "success radius about the centre, m"), base.REGION_VAR,
                Column("max_distance_m", "largest distance from the centre so far, m")],
-    metrics=[Column("distance_m", "horizontal distance of the joint from the zone centre, m"),
-             Column("height_above_target_m", "height of the joint above the target height, m"),
+    metrics=[base.DISTANCE_METRIC, Column("height_above_target_m", "height of the joint above the target height, m"),
              Column("max_distance_m", "largest distance from the centre in the episode, m"),
              Column("time_s", "episode time, s")],
     terms=[Term("descent", 1.0, "sink rate / 6 m/s, per step"),

@@ -13,10 +13,8 @@ from parafoil_env.envs.tasks.base import Task
 
 SCHEMA = base.task_schema(
     task_vars=[*base.TARGET_VARS, Column("previous_distance_m", "horizontal distance at the previous step, m"),
-               Column("success_radius_m", "a touchdown this close to the target is a success, m"),
-               Column("region_radius_m", "distance from the target that ends the episode, m")],
-    metrics=[Column("distance_m", "horizontal distance of the joint from the target, m"),
-             Column("payload_height_m", "height of the payload CG, m"),
+               Column("success_radius_m", "a touchdown this close to the target is a success, m"), base.REGION_VAR],
+    metrics=[base.DISTANCE_METRIC, Column("payload_height_m", "height of the payload CG, m"),
              Column("vertical_speed_m_s", "payload CG sink rate, m/s"),
              Column("horizontal_speed_m_s", "payload CG ground speed, m/s")],
     terms=[Term("progress", 1.0, "reduction of the horizontal distance / 10 m, per step"),
