@@ -38,21 +38,59 @@ def unreachable(engine):
 
 
 def drops(condition, kwargs, n, base_seed):
+    """Fly n drops; the summary row, and per drop the steady wind speed, touchdown point and miss."""
     env = gym.make_vec(LANDING, num_envs=n, autoreset_mode="SAME_STEP", frame_skip=5, **CONDITIONS[condition])
     policy = PrecisionLandingPolicy(env, **kwargs)
     obs, _ = env.reset(seed=base_seed)
-    lost = unreachable(env.unwrapped.engine)
-    rows, done = {}, np.zeros(n, dtype=bool)
+    engine = env.unwrapped.engine
+    lost = unreachable(engine)
+    wind_speed = np.hypot(engine.sim.W[:, 0], engine.sim.W[:, 1])
+    rows, done, errors = {}, np.zeros(n, dtype=bool), []
     keys = ("distance_m", "vertical_speed_m_s", "horizontal_speed_m_s", "is_success")
     while not done.all():
         action, _ = policy.predict(obs)
+        live = ~done
+        errors.append(np.hypot(*(policy.estimator.estimate[live, :2] - engine.sim.W[live, :2]).T))
         obs, _, term, trunc, info = env.step(action)
         for i in np.flatnonzero((term | trunc) & ~done):
-            rows[i] = [info["final_info"][k][i] for k in keys]
+            rows[i] = [info["final_info"][k][i] for k in keys] + list(info["final_info"]["state"][i, :2])
             done[i] = True
-    miss, vz, vh, ok = np.array([rows[i] for i in range(n)], dtype=float).T
-    return {"cep50": np.percentile(miss, 50), "cep90": np.percentile(miss, 90), "cep99": np.percentile(miss, 99),
-            "vz": vz.mean(), "vh": vh.mean(), "success": ok.mean(), "unreachable": lost}
+    miss, vz, vh, ok, north, east = np.array([rows[i] for i in range(n)], dtype=float).T
+    summary = {"cep50": np.percentile(miss, 50), "cep90": np.percentile(miss, 90), "cep99": np.percentile(miss, 99),
+               "vz": vz.mean(), "vh": vh.mean(), "success": ok.mean(), "unreachable": lost,
+               "wind_error": float(np.concatenate(errors).mean())}
+    return summary, {"wind_speed": wind_speed, "miss": miss, "north": north, "east": east}
+
+
+def wind_bins(per_drop, edges=(0.0, 2.0, 4.0, 6.0, 8.0)):
+    """(bin label, drops, CEP50, CEP90) per steady-wind-speed bin."""
+    out = []
+    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+        m = per_drop["miss"][(per_drop["wind_speed"] >= lo) & (per_drop["wind_speed"] < hi)]
+        if m.size:
+            out.append((f"{lo:g}-{hi:g} m/s", m.size, np.percentile(m, 50), np.percentile(m, 90)))
+    return out
+
+
+def scatter_figure(path, per_condition):
+    """Touchdown points of the joint around the target, one panel per condition."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(per_condition), figsize=(5 * len(per_condition), 5), squeeze=False)
+    for ax, (condition, d) in zip(axes[0], per_condition.items(), strict=True):
+        points = ax.scatter(d["east"], d["north"], c=d["wind_speed"], s=8, cmap="viridis", vmin=0, vmax=8)
+        for radius in (10.0, 50.0):
+            ax.add_patch(plt.Circle((0, 0), radius, fill=False, ls="--", color="k", lw=0.8))
+        ax.set(title=f"{condition} ({d['miss'].size} drops)", xlabel="east (m)", ylabel="north (m)",
+               xlim=(-150, 150), ylim=(-150, 150), aspect="equal")
+        ax.grid(alpha=0.3)
+    fig.colorbar(points, ax=axes[0].tolist(), label="steady wind (m/s)")
+    fig.suptitle("Touchdown points (circles: 10 m and 50 m; misses beyond 150 m off the axes)")
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
 
 
 def approach_figure(path, seeds=(100_003, 100_007, 100_012), base_seed=100_000):
@@ -103,6 +141,7 @@ def main():
     parser.add_argument("--conditions", nargs="+", default=["nominal", "wind+turbulence"], choices=list(CONDITIONS))
     parser.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
     parser.add_argument("--figure", help="also write the approach figure (plan view, height profile) here")
+    parser.add_argument("--scatter", help="also write the touchdown scatter of the first variant here")
     parser.add_argument("--flare-sweep", action="store_true",
                         help="instead: touchdown speeds and misses for flare heights and brakes (estimated wind)")
     args = parser.parse_args()
@@ -114,20 +153,29 @@ def main():
         print("|---|---|---:|---:|---:|---:|")
         for condition in args.conditions:
             for height, brake in ((None, 1.0), (2.0, 1.0), (4.0, 1.0), (6.0, 1.0), (8.0, 1.0), (4.0, 0.6), (6.0, 0.6)):
-                r = drops(condition, {"flare_height_m": height, "flare_brake": brake}, args.drops, args.base_seed)
+                r, _ = drops(condition, {"flare_height_m": height, "flare_brake": brake}, args.drops, args.base_seed)
                 label = "none" if height is None else f"{height:g} m, brake {brake:g}"
                 cells = f"{r['cep50']:.1f} | {r['cep90']:.1f} | {r['vz']:.2f} | {r['vh']:.2f}"
                 print(f"| {label} | {condition} | {cells} |", flush=True)
         return
     print(f"{args.drops} drops per row, scenario seeds {args.base_seed}...")
     print("| guidance | condition | CEP50 (m) | CEP90 (m) | CEP99 (m) | touchdown vz (m/s) | touchdown vh (m/s) | "
-          "success (50 m) | unreachable releases |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+          "success (50 m) | unreachable releases | wind estimate error (m/s) |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    bins, scatter = [], {}
     for condition in args.conditions:
         for name in args.variants:
-            r = drops(condition, VARIANTS[name], args.drops, args.base_seed)
+            r, per_drop = drops(condition, VARIANTS[name], args.drops, args.base_seed)
             print(f"| {name} | {condition} | {r['cep50']:.1f} | {r['cep90']:.1f} | {r['cep99']:.1f} | {r['vz']:.2f} | "
-                  f"{r['vh']:.2f} | {r['success']:.2f} | {r['unreachable']} |", flush=True)
+                  f"{r['vh']:.2f} | {r['success']:.2f} | {r['unreachable']} | {r['wind_error']:.2f} |", flush=True)
+            bins += [(name, condition, *b) for b in wind_bins(per_drop)]
+            if name == args.variants[0]:
+                scatter[condition] = per_drop
+    print("\n| guidance | condition | steady wind | drops | CEP50 (m) | CEP90 (m) |\n|---|---|---|---:|---:|---:|")
+    for name, condition, label, count, c50, c90 in bins:
+        print(f"| {name} | {condition} | {label} | {count} | {c50:.1f} | {c90:.1f} |")
+    if args.scatter:
+        scatter_figure(args.scatter, scatter)
 
 
 if __name__ == "__main__":
