@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from baselines.glide_polar import glide_polar
-from baselines.policies import EnginePolicy, heading_for_course, orbit_heading
+from baselines.policies import EnginePolicy, downwind_direction, heading_for_course, orbit_heading
 
 HOMING, LOITER, FINAL, FLARE = range(4)
 PHASES = ("homing", "loiter", "final", "flare")
@@ -53,7 +53,7 @@ class PrecisionLandingPolicy(EnginePolicy):
         self.phase = np.full(n, HOMING)
         self.downwind = np.zeros((n, 2))
         self.final_course = np.zeros(n)
-        self.efficiency = np.ones(n)            # made-good / polar glide ratio on final (turbulence, errors)
+        self.efficiency = np.ones(n)            # measured / polar ground glide ratio in straight flight
         self.efficiency_gain = min(1.0, self.engine.dt / efficiency_tau_s)
         self._efficiency = 1.0
         self.gust_penalty = gust_penalty        # expected glide loss per m/s of gust RMS (turbulence margin)
@@ -63,14 +63,6 @@ class PrecisionLandingPolicy(EnginePolicy):
         self.phase[i] = HOMING
         self.efficiency[i] = 1.0
         self.leg[i] = self.final_leg_m
-
-    def _downwind(self, i, x, target, wind):
-        """Unit vector from the target to the EMP: downwind, or back toward the release in calm air."""
-        speed = math.hypot(wind[0], wind[1])
-        if speed > 0.5:
-            return wind[0] / speed, wind[1] / speed
-        away = max(math.hypot(x[0] - target[0], x[1] - target[1]), 1e-6)
-        return (x[0] - target[0]) / away, (x[1] - target[1]) / away
 
     def _ratio_at(self, brake, tailwind):
         """The ground glide ratio the current row can expect: the polar's times its learnt efficiency."""
@@ -100,7 +92,7 @@ class PrecisionLandingPolicy(EnginePolicy):
         self._learn_efficiency(i, x, wind)
         self._efficiency = min(self.efficiency[i], 1.0 - self.gust_penalty * self.estimator.gust_sigma[i])
         if self.phase[i] != FINAL and self.phase[i] != FLARE:
-            self.downwind[i] = self._downwind(i, x, target, wind)
+            self.downwind[i] = downwind_direction(x, target, wind, calm_m_s=0.5)
         down = self.downwind[i]
         into = (-down[0], -down[1])
         aim = self._flare_point(target, into)

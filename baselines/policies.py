@@ -91,6 +91,16 @@ def orbit_heading(x, centre, radius, gain):
     return bearing + 0.5 * math.pi + math.atan(gain * (math.hypot(dn, de) - radius))
 
 
+def downwind_direction(x, target, wind, calm_m_s):
+    """Unit vector from the target toward the energy-management point: downwind, or, in air
+    calmer than `calm_m_s`, back along the line of approach (toward the canopy)."""
+    speed = math.hypot(wind[0], wind[1])
+    if speed > calm_m_s:
+        return wind[0] / speed, wind[1] / speed
+    away = max(math.hypot(x[0] - target[0], x[1] - target[1]), 1e-6)
+    return (x[0] - target[0]) / away, (x[1] - target[1]) / away
+
+
 def heading_for_course(course, wind, airspeed_h):
     """The heading that makes good the ground `course` in `wind` at horizontal airspeed
     `airspeed_h` (crab angle; the crosswind capped at 95 % of the airspeed)."""
@@ -157,12 +167,7 @@ class LandingPolicy(EnginePolicy):
         sim = self.engine.sim
         x, wind = sim.X[i], sim.W[i]
         target = self.engine.target(i)
-        speed = math.hypot(wind[0], wind[1])
-        if speed > 0.3:
-            down = (wind[0] / speed, wind[1] / speed)
-        else:                                             # no wind: final leg along the line of approach
-            away = max(math.hypot(x[0] - target[0], x[1] - target[1]), 1e-6)
-            down = ((x[0] - target[0]) / away, (x[1] - target[1]) / away)
+        down = downwind_direction(x, target, wind, calm_m_s=0.3)
         emp = (target[0] + self.final_leg_m * down[0], target[1] + self.final_leg_m * down[1])
         height = -x[2]
         # glide to the target plus the height the turn onto it costs

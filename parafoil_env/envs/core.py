@@ -49,6 +49,11 @@ def trim_near(model, guess):
     return x
 
 
+def is_integer(value):
+    """A Python or numpy integer (not a bool)."""
+    return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+
+
 def rotate_heading(x, psi):
     """Turn a glide state to heading psi (both bodies' yaw and the velocity)."""
     y = x.copy()
@@ -136,7 +141,7 @@ class Simulator:
 
     def set_frame_skip(self, frame_skip):
         """Hold each action for `frame_skip` 50 Hz frames (a positive integer)."""
-        if not (isinstance(frame_skip, (int, np.integer)) and not isinstance(frame_skip, bool) and frame_skip >= 1):
+        if not (is_integer(frame_skip) and frame_skip >= 1):
             raise ValueError(f"frame_skip must be a positive integer, got {frame_skip!r}")
         self.frame_skip = int(frame_skip)
         self._no_noise = np.zeros((self.n, self.frame_skip, 3))

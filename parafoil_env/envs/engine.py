@@ -12,7 +12,7 @@ import math
 import numpy as np
 from numba import njit
 
-from parafoil_env.envs.core import Simulator, validate_randomization
+from parafoil_env.envs.core import Simulator, is_integer, validate_randomization
 from parafoil_env.envs.tasks import END_REASONS, RUNNING, task_for
 from parafoil_env.model import DELTA_A_MAX, DT
 
@@ -47,9 +47,9 @@ def _positive_seconds(value):
 
 def _step_cap(value):
     """max_episode_steps: None or -1 (no cap, as in gymnasium.make) or a positive integer."""
-    if value is None or (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value == -1):
+    if value is None or (is_integer(value) and value == -1):
         return None
-    if not (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= 1):
+    if not (is_integer(value) and value >= 1):
         raise ValueError(f"max_episode_steps must be a positive integer (or -1 / None: no cap), got {value!r}")
     return int(value)
 
@@ -151,8 +151,9 @@ class Engine:
 
     def target(self, i):
         """(north, east) of row i's target or zone centre, None for tasks without one."""
-        values = self.task_values(i)
-        return (values["target_north_m"], values["target_east_m"]) if "target_north_m" in values else None
+        T = self.task.schema.T
+        return (self.TASK[i, T.target_north_m], self.TASK[i, T.target_east_m]) if hasattr(T, "target_north_m") \
+            else None
 
     def reset_rows(self, rows, rngs):
         for i in rows:

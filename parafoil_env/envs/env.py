@@ -14,6 +14,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from parafoil_env.envs.core import is_integer
 from parafoil_env.envs.engine import Engine, check_actions
 from parafoil_env.envs.tasks import HeadingTask, HeightLossTask, LandingTask
 
@@ -207,7 +208,7 @@ class ParafoilVectorEnv(_EngineEnv, VectorEnv):
     task_class = None
 
     def __init__(self, num_envs=8, autoreset_mode=AutoresetMode.NEXT_STEP, render_mode=None, **kwargs):
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+        if not (is_integer(num_envs) and num_envs >= 1):
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         try:
             self.autoreset_mode = AutoresetMode(autoreset_mode) if not isinstance(autoreset_mode, str) else \
@@ -243,7 +244,7 @@ class ParafoilVectorEnv(_EngineEnv, VectorEnv):
                 raise ValueError(f"options['reset_mask'] must be a boolean array of shape ({n},) with at least "
                                  f"one True, got {mask!r}")
         if seed is not None or self._rngs is None:
-            seed = _seed(seed) if seed is None or isinstance(seed, (int, np.integer)) else [_seed(s) for s in seed]
+            seed = _seed(seed) if seed is None or is_integer(seed) else [_seed(s) for s in seed]
             seeds = [seed + i for i in range(n)] if isinstance(seed, int) else (
                 [None] * n if seed is None else list(seed))
             if len(seeds) != n:
