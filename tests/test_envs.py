@@ -150,6 +150,21 @@ def test_dryden_turbulence_has_the_handbook_intensity():
     assert samples.std(axis=0) == pytest.approx([sigma_u, sigma_u, sigma_w], rel=0.12)
 
 
+def test_turbulence_range_is_drawn_per_episode_and_a_fixed_intensity_draws_nothing():
+    ranged = gym.make_vec("Parafoil9DOF-Heading-v0", num_envs=64, turbulence_w20=(2.0, 9.0))
+    ranged.reset(seed=3)
+    w20 = ranged.unwrapped.engine.sim.W20
+    assert np.all((w20 >= 2.0) & (w20 <= 9.0)) and np.unique(w20).size == 64
+    fixed, plain = (gym.make_vec("Parafoil9DOF-LandingZone-v0", num_envs=4, turbulence_w20=w)
+                    for w in (6.0, (6.0, 6.0)))
+    fixed.reset(seed=5)
+    plain.reset(seed=5)
+    assert np.array_equal(fixed.unwrapped.engine.sim.X, plain.unwrapped.engine.sim.X)    # same scenarios
+    for bad in ((3.0, 1.0), (-1.0, 2.0), "strong", (1.0, float("nan"))):
+        with pytest.raises(ValueError, match="turbulence_w20"):
+            gym.make_vec("Parafoil9DOF-Heading-v0", num_envs=2, turbulence_w20=bad)
+
+
 def test_pickle_round_trip_continues_identically():
     env = gym.make("Parafoil9DOF-HeightLoss-v0")
     env.reset(seed=5)

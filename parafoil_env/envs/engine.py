@@ -66,6 +66,19 @@ def _step_outcome(TERMS, w, CODE, t, t_max, REWARD, TERMINATED, TRUNCATED):
         TRUNCATED[i] = not TERMINATED[i] and t[i] >= t_max - _TIME_EPS
 
 
+def turbulence_range(turbulence_w20):
+    """Dryden intensity W20 (m/s) as a (low, high) range: a number is fixed, a pair is drawn per episode."""
+    try:
+        lo, hi = (turbulence_w20, turbulence_w20) if np.ndim(turbulence_w20) == 0 else turbulence_w20
+        lo, hi = float(lo), float(hi)
+    except (TypeError, ValueError):
+        raise ValueError(f"turbulence_w20 must be a wind speed in m/s or a (low, high) range, got {turbulence_w20!r}") \
+            from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo <= hi):
+        raise ValueError(f"turbulence_w20 must be non-negative (a range: 0 <= low <= high), got {turbulence_w20!r}")
+    return lo, hi
+
+
 class Engine:
     """A task, its simulator and its reward weights for N parafoils.
 
@@ -84,8 +97,9 @@ class Engine:
         self.task = task_cls(**task_options)
         schema = self.task.schema
         self.n = n
+        self.turbulence_w20 = turbulence_range(turbulence_w20)
         self.sim = Simulator(n, params=params, frame_skip=frame_skip, brake_rate=brake_rate,
-                             turbulence_w20=turbulence_w20)
+                             turbulence_w20=self.turbulence_w20[1])
         self.randomization = validate_randomization(domain_randomization)
         lo, hi = self.task.default_wind_speed if wind_speed is None else (float(v) for v in wind_speed)
         if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo <= hi):
@@ -160,6 +174,9 @@ class Engine:
             rng = rngs[i]
             speed, direction = rng.uniform(*self.wind_speed), rng.uniform(-math.pi, math.pi)
             wind = (speed * math.cos(direction), speed * math.sin(direction), 0.0)
+            lo, hi = self.turbulence_w20
+            if lo < hi:                           # a range: this episode's intensity (a fixed one draws nothing)
+                self.sim.W20[i] = rng.uniform(lo, hi)
             self.task.reset_row(self.sim, self.TASK, i, rng, self.randomization, wind)
         self._evaluate()
 
