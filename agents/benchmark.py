@@ -1,4 +1,4 @@
-"""The benchmark: random, NDI, guidance, PPO and SAC on the three tasks, nominal and in wind.
+"""The benchmark: random, NDI, guidance, PPO and SAC on the three tasks in four conditions.
 
     python -m agents.benchmark                  # trained runs in runs/, 50 scenarios, writes docs/
     python -m agents.benchmark --pretrained     # the committed agents in agents/pretrained/
@@ -24,14 +24,16 @@ from scipy.stats import trim_mean
 
 from agents.evaluation import CONDITIONS, FRAME_SKIP, RandomController, SB3Controller, evaluate, make_eval_env
 from agents.training import run_name
+from baselines.landing import PrecisionLandingPolicy
 from baselines.policies import LandingPolicy, NDIHeadingPolicy, OrbitPolicy
 from parafoil_env.envs import ENV_IDS, task_for
 
 BASE_SEED = 100_000           # scenario seeds, disjoint from training and EvalCallback seeds
 # the score each task is ranked by (lower is better) and the columns of its table
-PRIMARY = {"heading": "heading_rms_deg", "height_loss": "time_s", "landing_zone": "miss_m"}
+PRIMARY = {"heading": "heading_excess_deg", "height_loss": "time_s", "landing_zone": "miss_m"}
 COLUMNS = {
-    "heading": ["return", "heading_rms_deg", "settling_s", "overshoot_deg", "mean_abs_delta_a", "brake_travel"],
+    "heading": ["return", "heading_excess_deg", "heading_rms_deg", "settling_s", "overshoot_deg", "mean_abs_delta_a",
+                "brake_travel"],
     "height_loss": ["return", "success", "time_s", "max_distance_m"],
     "landing_zone": ["return", "success", "miss_m", "cep50_m", "cep90_m", "touchdown_vertical_m_s",
                      "touchdown_horizontal_m_s"],
@@ -39,21 +41,27 @@ COLUMNS = {
 
 
 def analytic_controllers(env_id):
+    """The analytic rows of a task; the first after `random` is the reference RL is ranked against.
+    The references estimate the wind from the sensors; the oracle rows read the environment's
+    steady wind (an upper reference no real system has)."""
     task = task_for(env_id).name
     out = {"random": lambda env: RandomController(env)}
     if task == "heading":
-        out["NDI (paper)"] = lambda env: NDIHeadingPolicy(env, "paper")
-        out["NDI (best)"] = lambda env: NDIHeadingPolicy(env, "best")
+        out["NDI (best)"] = lambda env: NDIHeadingPolicy(env, "best", wind="estimated")
+        out["NDI (paper)"] = lambda env: NDIHeadingPolicy(env, "paper", wind="estimated")
+        out["NDI (best, oracle wind)"] = lambda env: NDIHeadingPolicy(env, "best")
     elif task == "height_loss":
-        out["orbit guidance + NDI"] = lambda env: OrbitPolicy(env)
+        out["orbit guidance + NDI"] = lambda env: OrbitPolicy(env, wind="estimated")
+        out["orbit by heading (oracle wind)"] = lambda env: OrbitPolicy(env)
     else:
-        out["T-approach guidance + NDI"] = lambda env: LandingPolicy(env)
+        out["precision guidance + NDI"] = lambda env: PrecisionLandingPolicy(env)
+        out["precision guidance (oracle wind)"] = lambda env: PrecisionLandingPolicy(env, wind="oracle")
+        out["T-approach (oracle wind)"] = lambda env: LandingPolicy(env)
     return out
 
 
 def reference_name(env_id):
-    return {"heading": "NDI (best)", "height_loss": "orbit guidance + NDI",
-            "landing_zone": "T-approach guidance + NDI"}[task_for(env_id).name]
+    return list(analytic_controllers(env_id))[1]
 
 
 def pretrained_path(algo, env_id):

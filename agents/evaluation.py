@@ -16,12 +16,22 @@ import numpy as np
 
 import parafoil_env  # noqa: F401  (registers the ids)
 from parafoil_env.envs.tasks import task_for
-from parafoil_env.envs.tasks.heading import step_response
+from parafoil_env.envs.tasks.heading import min_time_error, step_response
+from parafoil_env.model import DELTA_A_MAX
+from parafoil_env.turns import max_turn_rate
 
 FRAME_SKIP = 5        # evaluation, benchmark and enjoy act at 10 Hz, as the agents are trained (hyperparams/)
+# The benchmark's conditions, the same for every task (docs/MODEL.md explains the ranges).
+# Dryden W20 (wind speed at 20 ft): 15 kt = 7.7 m/s is light turbulence, 30 kt = 15.4 m/s moderate.
+# `mismatch`: the plant's payload mass, rigging angle, lift and drag drawn per episode, while the
+# analytic controllers keep the nominal model (RL trains with the same domain randomisation).
+MISMATCH = {"payload_mass": (110.0, 160.0), "rigging_deg": (8.0, 10.0), "lift_scale": (0.95, 1.05),
+            "drag_scale": (0.95, 1.10)}
 CONDITIONS = {
     "nominal": {},
-    "wind+turbulence": {"wind_speed": (0.0, 5.0), "turbulence_w20": 6.0},
+    "wind+turbulence": {"wind_speed": (0.0, 5.0), "turbulence_w20": 7.7},
+    "strong": {"wind_speed": (0.0, 8.0), "turbulence_w20": 15.4},
+    "mismatch": {"domain_randomization": MISMATCH},
 }
 
 
@@ -85,9 +95,11 @@ def run_episodes(env, controller, base_seed, max_steps=None):
     return {k: np.array(v) for k, v in series.items() if v}, finals, returns
 
 
-def heading_metrics(series, dt, band_deg=5.0):
-    """Per episode: heading RMS, mean settling time and overshoot after command changes,
-    mean |delta_a| and brake travel (sum of |change| of both brakes)."""
+def heading_metrics(series, dt, rate_max, ramp_s, band_deg=5.0):
+    """Per episode: the mean |heading error| in excess of the minimum-time turn for the same
+    commands (`tasks.heading.min_time_error` with the canopy's `rate_max` rad/s and the
+    actuator's `ramp_s`; 0 for a perfect minimum-time controller), heading RMS, mean settling
+    time and overshoot after command changes, mean |delta_a| and brake travel."""
     err = series["heading_error_deg"]            # (T, n)
     cmd = series["heading_command_deg"]
     brakes = series["brakes"]                    # (T, n, 2)
@@ -98,7 +110,9 @@ def heading_metrics(series, dt, band_deg=5.0):
         jumps = np.flatnonzero(np.abs(np.diff(c)) > 1e-9) + 1      # the command changed
         settles, overshoots = step_response(e, jumps, dt, band_deg)
         settled = [s for s in settles if math.isfinite(s)]
-        out.append({"heading_rms_deg": float(np.sqrt(np.mean(e ** 2))),
+        ideal = min_time_error(c, e[0], dt, rate_max, ramp_s)
+        out.append({"heading_excess_deg": float(np.mean(np.abs(e)) - np.mean(np.abs(ideal))),
+                    "heading_rms_deg": float(np.sqrt(np.mean(e ** 2))),
                     "settling_s": float(np.mean(settled)) if settled else math.nan,
                     "unsettled_steps": len(settles) - len(settled),
                     "overshoot_deg": float(np.mean(overshoots)) if overshoots else 0.0,
@@ -128,7 +142,9 @@ def evaluate(env_id, make_controller, condition, n_episodes, base_seed, frame_sk
     series, finals, returns = run_episodes(env, controller, base_seed)
     task = task_for(env_id).name
     if task == "heading":
-        rows = heading_metrics(series, env.unwrapped.engine.dt)
+        sim = env.unwrapped.engine.sim
+        ramp_s = DELTA_A_MAX / sim.rates[1] if sim.rates[1] > 0 else 0.0     # full asymmetric travel
+        rows = heading_metrics(series, env.unwrapped.engine.dt, max_turn_rate(sim.model), ramp_s)
     else:
         rows = EPISODE_METRICS[task](finals)
     for row, ret in zip(rows, returns, strict=True):

@@ -39,13 +39,14 @@ class PrecisionLandingPolicy(EnginePolicy):
                  plan_brake=0.5, turn_rate=0.26, turn_sink=5.7, margin_m=10.0, flare_height_m=4.0,
                  flare_brake=1.0, flare_lead_m=8.0, capture_m=25.0, loiter_rate=0.2, align_deg=30.0,
                  s_turn_deg=60.0, s_turn_period_s=12.0, turn_radius_m=33.0, efficiency_tau_s=8.0,
-                 gust_penalty=0.11):
+                 gust_penalty=0.11, speed_up_m=0.0):
         super().__init__(env, variant, wind)
         self.polar = glide_polar(self.engine.sim.model)
         self.final_leg_m, self.min_leg_m = final_leg_m, min_leg_m
         self.loiter_radius_m, self.plan_brake = loiter_radius_m, plan_brake
         self.turn_rate, self.turn_sink, self.margin_m = turn_rate, turn_sink, margin_m
         self.flare_height_m, self.flare_brake, self.flare_lead_m = flare_height_m, flare_brake, flare_lead_m
+        self.speed_up_m = speed_up_m            # below this payload height: zero brake before the flare
         self.capture_m, self.loiter_rate, self.align = capture_m, loiter_rate, math.radians(align_deg)
         self.s_turn, self.s_turn_period_s = math.radians(s_turn_deg), s_turn_period_s
         self.turn_radius_m = turn_radius_m
@@ -58,11 +59,14 @@ class PrecisionLandingPolicy(EnginePolicy):
         self._efficiency = 1.0
         self.gust_penalty = gust_penalty        # expected glide loss per m/s of gust RMS (turbulence margin)
         self.leg = np.full(n, final_leg_m)
+        self.aligned = np.zeros(n, dtype=bool)     # on final: has reached the final course once
+        self.returning = np.zeros(n, dtype=bool)   # sent back from the final: fly through the EMP
 
     def start_episode(self, i):
         self.phase[i] = HOMING
         self.efficiency[i] = 1.0
         self.leg[i] = self.final_leg_m
+        self.returning[i] = False
 
     def _ratio_at(self, brake, tailwind):
         """The ground glide ratio the current row can expect: the polar's times its learnt efficiency."""
@@ -121,30 +125,41 @@ class PrecisionLandingPolicy(EnginePolicy):
             en, ee = emp[0] - x[0], emp[1] - x[1]
             to_emp = math.hypot(en, ee)
             there = to_emp / max(self._ratio_at(0.0, (wind[0] * en + wind[1] * ee) / max(to_emp, 1e-6)), 0.3)
-            if self.phase[i] == HOMING:
+            if self.phase[i] == HOMING and not self.returning[i]:
                 self.leg[i] = min(max((height - there - reversal) * back, self.min_leg_m), self.final_leg_m)
         via_emp = there + self.leg[i] / back + reversal
+        # more height than full pre-stall brake and S-turns can burn on the way to the aim point
+        too_high = height - flare - self.margin_m > dist / (max(self._ratio_at(self.polar.brakes[-1], tail), 0.3)
+                                                          * math.cos(self.s_turn))
+        # the least height the final needs (zero brake, the turn onto the course)
+        lowest = dist / max(self._ratio_at(0.0, tail), 0.3) + flare + self.margin_m + turn_cost
         if self.flare_height_m is not None and height <= self.flare_height_m:
             self.phase[i] = FLARE
-        elif (self.phase[i] == HOMING and height <= via_emp
-              or self.phase[i] == LOITER and height - loop_loss <= glide + turn_cost):
+        elif (self.phase[i] == HOMING and not self.returning[i] and height <= via_emp
+              or self.phase[i] == LOITER and height - loop_loss <= glide + turn_cost and not too_high
+              or self.phase[i] == LOITER and height - loop_loss <= lowest):
             self.phase[i] = FINAL
-        elif (self.phase[i] == FINAL and height > via_emp + self.margin_m
-              and height - flare - self.margin_m > dist / (max(self._ratio_at(self.plan_brake, tail), 0.3)
-                                                         * math.cos(self.s_turn))):
+        elif self.phase[i] == FINAL and height > via_emp + self.margin_m and too_high:
             self.phase[i] = HOMING              # more height than S-turns can burn: back through the EMP
+            self.returning[i] = True            # (latched: no final before the loiter, no chattering)
         elif self.phase[i] == HOMING and math.hypot(x[0] - emp[0], x[1] - emp[1]) < radius:
             self.phase[i] = LOITER
+            self.returning[i] = False
         phase = self.phase[i]
+        if phase != FINAL:
+            self.aligned[i] = False
         if phase == FLARE:
             delta_s, course = self.flare_brake, self.final_course[i]
         elif phase == FINAL:
             if dist > self.capture_m:               # close in, hold the course rather than chase the point
                 self.final_course[i] = course_to_aim
-            above = max(height - flare - turn_cost, 1.0)
-            ratio = dist / above / self.efficiency[i]
-            if turn > self.align and dist > self.capture_m:     # still turning onto the course: no brake
-                delta_s = 0.0
+            self.aligned[i] |= turn <= self.align   # on the course once: later offsets are S-turns
+            # the last `speed_up_m` of height are flown at zero brake (speed for the flare to convert)
+            speed_up = max(min(self.speed_up_m, height) - flare, 0.0)
+            above = max(height - flare - speed_up - (0.0 if self.aligned[i] else turn_cost), 1.0)
+            ratio = max(dist - speed_up * self._ratio_at(0.0, tail), 0.0) / above / self.efficiency[i]
+            if not self.aligned[i] and dist > self.capture_m or height <= self.speed_up_m:
+                delta_s = 0.0                   # turning onto the course, or gathering speed for the flare
             else:
                 delta_s = self.polar.brake_for_ratio(ratio, tail) if dist > 1.0 else self.polar.brakes[-1]
             steepest = self._ratio_at(self.polar.brakes[-1], tail)

@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 
+from baselines.glide_polar import glide_polar
 from baselines.ndi import NDIController
 from baselines.wind_estimate import WindEstimator, measure
 from parafoil_env.envs.core import glide_trim
@@ -80,7 +81,7 @@ class NDIHeadingPolicy(EnginePolicy):
 
     def controls(self, i, ctl):
         e = self.engine
-        return 0.0, ctl.command(e.sim.X[i], psi_cmd=e.task_var("command_rad")[i], wind=e.sim.W[i])
+        return 0.0, ctl.command(e.sim.X[i], psi_cmd=e.task_var("command_rad")[i], wind=self.wind(i))
 
 
 def orbit_heading(x, centre, radius, gain):
@@ -109,20 +110,45 @@ def heading_for_course(course, wind, airspeed_h):
 
 
 class OrbitPolicy(EnginePolicy):
-    """Height-loss turn on `Parafoil9DOF-HeightLoss-v0`: orbit the zone centre at
-    `radius_m` with the NDI heading loop, symmetric brake `delta_s` as a second lever
-    (steeper descent in the stalled turn)."""
+    """Height-loss turn on `Parafoil9DOF-HeightLoss-v0`: orbit the zone centre at `radius_m`
+    with the NDI heading loop and the symmetric brake as the second lever (the full-brake
+    stalled turn descends fastest).
 
-    def __init__(self, env, variant="best", radius_m=30.0, gain=0.05, delta_s=1.0):
-        super().__init__(env, variant)
+    `wind="oracle"` flies the circle by heading with the wind the environment applies (the
+    reference of the first benchmark). `wind="estimated"` uses the estimated wind: where the
+    full-brake canopy (4.9 m/s of horizontal airspeed) penetrates it with `penetration_margin`
+    (m/s) to spare, it flies the circle as a ground course, crab-corrected; in stronger wind it
+    holds station over the centre instead, heading into the air velocity that gives a ground
+    velocity toward the centre (`station_gain` 1/s, at most `station_speed` m/s), at the
+    deepest pre-stall brake whose airspeed still makes it good."""
+
+    def __init__(self, env, variant="best", wind="oracle", radius_m=30.0, gain=0.05, delta_s=1.0,
+                 penetration_margin=1.0, station_gain=0.05, station_speed=2.0):
+        super().__init__(env, variant, wind)
         self.radius_m, self.gain, self.delta_s = radius_m, gain, delta_s
+        self.penetration_margin = penetration_margin
+        self.station_gain, self.station_speed = station_gain, station_speed
+        self.polar = glide_polar(self.engine.sim.model)
         for ctl in self.controllers:
             ctl.delta_s = delta_s
 
     def controls(self, i, ctl):
-        x = self.engine.sim.X[i]
-        psi = orbit_heading(x, self.engine.target(i), self.radius_m, self.gain)
-        return self.delta_s, ctl.command(x, psi_cmd=psi, wind=self.engine.sim.W[i])
+        x, wind, centre = self.engine.sim.X[i], self.wind(i), self.engine.target(i)
+        if self.wind_source == "oracle":
+            psi = orbit_heading(x, centre, self.radius_m, self.gain)
+            return self.delta_s, ctl.command(x, psi_cmd=psi, wind=wind)
+        if math.hypot(wind[0], wind[1]) + self.penetration_margin <= self.polar.full_brake_airspeed_h:
+            course = orbit_heading(x, centre, self.radius_m, self.gain)
+            brake, airspeed_h = self.delta_s, self.polar.full_brake_airspeed_h
+            psi = heading_for_course(course, wind, airspeed_h)
+        else:                                   # station keeping
+            dn, de = centre[0] - x[0], centre[1] - x[1]
+            scale = self.station_gain * min(1.0, self.station_speed / max(self.station_gain * math.hypot(dn, de), 1e-9))
+            air_n, air_e = scale * dn - wind[0], scale * de - wind[1]
+            brake, _ = self.polar.brake_for_penetration(math.hypot(air_n, air_e))
+            psi = math.atan2(air_e, air_n)
+        ctl.delta_s = brake
+        return brake, ctl.command(x, psi_cmd=psi, wind=wind)
 
 
 class LandingPolicy(EnginePolicy):

@@ -1,4 +1,4 @@
-"""Monte Carlo of the precision-landing guidance (work in progress, docs/GUIDANCE.md).
+"""Monte Carlo of the precision-landing guidance (docs/GUIDANCE.md).
 
     python benchmarks/landing_guidance.py [--drops 200] [--base-seed 100000] [--conditions nominal wind+turbulence]
 
@@ -6,7 +6,8 @@ Each drop is a sub-environment of the native vector env (frame_skip 5, 10 Hz gui
 per variant and condition: CEP50 / CEP90 / CEP99 (empirical percentiles of the miss distance),
 touchdown vertical and horizontal speed, the success rate (within 50 m) and the number of
 releases that an energy check at the release (zero-brake glide straight to the target in the
-true steady wind) finds unreachable.
+true steady wind) finds unreachable (below 1x the height needed) or marginal (below 1.2x: the
+turn onto the target and the approach's margins cost more), and CEP90 without the marginal ones.
 """
 
 import argparse
@@ -16,25 +17,24 @@ import gymnasium as gym
 import numpy as np
 
 import parafoil_env  # noqa: F401
+from agents.evaluation import CONDITIONS
 from baselines.glide_polar import glide_polar
 from baselines.landing import PrecisionLandingPolicy
 
 LANDING = "Parafoil9DOF-LandingZone-v0"
-CONDITIONS = {"nominal": {}, "wind+turbulence": {"wind_speed": (0.0, 5.0), "turbulence_w20": 7.7},
-              "strong": {"wind_speed": (0.0, 8.0), "turbulence_w20": 15.4}}
 VARIANTS = {"estimated wind, flare 4 m": {}, "oracle wind, flare 4 m": {"wind": "oracle"},
             "estimated wind, no flare": {"flare_height_m": None}}
 
 
-def unreachable(engine):
-    """Releases the zero-brake glide straight at the target cannot reach in the true steady wind."""
+def energy_ratio(engine):
+    """Per release: height over the height the zero-brake glide straight to the target needs in the
+    true steady wind (below 1: unreachable; 0 where even that glide cannot make headway)."""
     polar = glide_polar(engine.sim.model)
     x, w = engine.sim.X, engine.sim.W
     dist = np.hypot(x[:, 0], x[:, 1])
     along = -(w[:, 0] * x[:, 0] + w[:, 1] * x[:, 1]) / dist            # tailwind toward the target
     ground = polar.airspeed_h[0] + along
-    reach = np.where(ground > 0, engine.metric("payload_height_m") / polar.sink[0] * ground, 0.0)
-    return int(np.sum(reach < dist))
+    return np.where(ground > 0, engine.metric("payload_height_m") / polar.sink[0] * ground / dist, 0.0)
 
 
 def drops(condition, kwargs, n, base_seed):
@@ -43,7 +43,7 @@ def drops(condition, kwargs, n, base_seed):
     policy = PrecisionLandingPolicy(env, **kwargs)
     obs, _ = env.reset(seed=base_seed)
     engine = env.unwrapped.engine
-    lost = unreachable(engine)
+    energy = energy_ratio(engine)
     wind_speed = np.hypot(engine.sim.W[:, 0], engine.sim.W[:, 1])
     rows, done, errors = {}, np.zeros(n, dtype=bool), []
     keys = ("distance_m", "vertical_speed_m_s", "horizontal_speed_m_s", "is_success")
@@ -57,7 +57,8 @@ def drops(condition, kwargs, n, base_seed):
             done[i] = True
     miss, vz, vh, ok, north, east = np.array([rows[i] for i in range(n)], dtype=float).T
     summary = {"cep50": np.percentile(miss, 50), "cep90": np.percentile(miss, 90), "cep99": np.percentile(miss, 99),
-               "vz": vz.mean(), "vh": vh.mean(), "success": ok.mean(), "unreachable": lost,
+               "vz": vz.mean(), "vh": vh.mean(), "success": ok.mean(), "unreachable": int(np.sum(energy < 1.0)),
+               "marginal": int(np.sum(energy < 1.2)), "cep90_energetic": np.percentile(miss[energy >= 1.2], 90),
                "wind_error": float(np.concatenate(errors).mean())}
     return summary, {"wind_speed": wind_speed, "miss": miss, "north": north, "east": east}
 
@@ -134,6 +135,32 @@ def approach_figure(path, seeds=(100_003, 100_007, 100_012), base_seed=100_000):
     plt.close(fig)
 
 
+def glide_scatter(condition, brake, n, base_seed, drop_m=30.0):
+    """What turbulence does to a steady glide: n canopies hold `brake` (no asymmetric brake) from the
+    release; per `drop_m` of height lost, the ground distance made good through the steady air mass
+    (position minus the steady wind's drift). Returns the distances of all windows."""
+    env = gym.make_vec(LANDING, num_envs=n, autoreset_mode="SAME_STEP", frame_skip=5, **CONDITIONS[condition])
+    env.reset(seed=base_seed)
+    engine = env.unwrapped.engine
+    action = np.tile(np.array([2.0 * brake - 1.0, 0.0], dtype=np.float32), (n, 1))
+    live = np.ones(n, dtype=bool)                           # the first episode of each row only
+    for _ in range(100):                                    # 10 s: settle in the brake's glide
+        _, _, term, trunc, _ = env.step(action)
+        live &= ~(term | trunc)
+    def through_air():
+        return engine.sim.X[:, :2] - engine.sim.W[:, :2] * engine.sim.t[:, None]
+    start, start_h, windows = through_air(), -engine.sim.X[:, 2].copy(), []
+    while live.any():
+        _, _, term, trunc, _ = env.step(action)
+        live &= ~(term | trunc) & (engine.metric("payload_height_m") > 10.0)
+        h, p = -engine.sim.X[:, 2], through_air()
+        done = live & (start_h - h >= drop_m)
+        windows += list(np.hypot(*(p[done] - start[done]).T))
+        start[done], start_h[done] = p[done], h[done]
+    env.close()
+    return np.array(windows)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--drops", type=int, default=200)
@@ -144,7 +171,20 @@ def main():
     parser.add_argument("--scatter", help="also write the touchdown scatter of the first variant here")
     parser.add_argument("--flare-sweep", action="store_true",
                         help="instead: touchdown speeds and misses for flare heights and brakes (estimated wind)")
+    parser.add_argument("--glide-scatter", action="store_true",
+                        help="instead: the spread of the ground distance per 30 m of height at fixed brakes")
     args = parser.parse_args()
+    if args.glide_scatter:
+        print(f"{args.drops} canopies per row, fixed brake, windows of 30 m of height from 10 s after the release")
+        print("| condition | brake | windows | distance per 30 m: mean (m) | std (m) | 5-95 % range (m) |")
+        print("|---|---:|---:|---:|---:|---:|")
+        for condition in args.conditions:
+            for brake in (0.0, 0.35, 0.7):
+                d = glide_scatter(condition, brake, args.drops, args.base_seed)
+                lo, hi = np.percentile(d, [5, 95])
+                print(f"| {condition} | {brake:g} | {d.size} | {d.mean():.1f} | {d.std():.1f} | {lo:.1f} - {hi:.1f} |",
+                      flush=True)
+        return
     if args.figure:
         approach_figure(args.figure)
     if args.flare_sweep:
@@ -160,14 +200,16 @@ def main():
         return
     print(f"{args.drops} drops per row, scenario seeds {args.base_seed}...")
     print("| guidance | condition | CEP50 (m) | CEP90 (m) | CEP99 (m) | touchdown vz (m/s) | touchdown vh (m/s) | "
-          "success (50 m) | unreachable releases | wind estimate error (m/s) |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+          "success (50 m) | unreachable releases | marginal (< 1.2x the height) | CEP90 without marginal (m) | "
+          "wind estimate error (m/s) |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     bins, scatter = [], {}
     for condition in args.conditions:
         for name in args.variants:
             r, per_drop = drops(condition, VARIANTS[name], args.drops, args.base_seed)
             print(f"| {name} | {condition} | {r['cep50']:.1f} | {r['cep90']:.1f} | {r['cep99']:.1f} | {r['vz']:.2f} | "
-                  f"{r['vh']:.2f} | {r['success']:.2f} | {r['unreachable']} | {r['wind_error']:.2f} |", flush=True)
+                  f"{r['vh']:.2f} | {r['success']:.2f} | {r['unreachable']} | {r['marginal']} | "
+                  f"{r['cep90_energetic']:.1f} | {r['wind_error']:.2f} |", flush=True)
             bins += [(name, condition, *b) for b in wind_bins(per_drop)]
             if name == args.variants[0]:
                 scatter[condition] = per_drop

@@ -17,6 +17,7 @@ import math
 import numpy as np
 from scipy.optimize import least_squares
 
+from parafoil_env.model import DELTA_A_MAX
 from parafoil_env.stability import CHI, symmetry_generators
 
 FREE = [i for i in range(3, 18) if i not in (5, 8)]      # chi without psi_b, psi_p
@@ -64,3 +65,13 @@ def continue_turns(model, glide_state, delta_s, delta_a_values):
                      **turn_quantities(model, x, omega, controls)})
         guess = (x, omega)
     return rows
+
+
+def max_turn_rate(model, delta_s=0.0, steps=4):
+    """The steady turn rate (rad/s) at full asymmetric brake (continued from the glide at
+    `delta_s`): the fastest steady turn the canopy has (16.4 deg/s at zero brake, rigging 9 deg)."""
+    from parafoil_env.trim import find_trim
+
+    glide = next(t for t in find_trim(model, float(delta_s)) if t.stable).state
+    turns = continue_turns(model, glide, delta_s, np.linspace(DELTA_A_MAX / steps, DELTA_A_MAX, steps))
+    return abs(turns[-1]["omega"])

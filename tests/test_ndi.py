@@ -93,6 +93,17 @@ def test_orbit_policy_loses_the_height_inside_the_circle(seed):
     assert final["is_success"] and final["max_distance_m"] <= 100.0
 
 
+def test_orbit_with_estimated_wind_holds_the_circle_where_the_heading_orbit_drifts():
+    """In 6-8 m/s of wind the full-brake canopy (4.9 m/s of airspeed) cannot circle over the
+    ground: the estimated-wind orbit brakes less and flies ground courses."""
+    kwargs = {"frame_skip": 5, "wind_speed": (6.0, 8.0)}
+    env = gym.make("Parafoil9DOF-HeightLoss-v0", **kwargs)
+    estimated = [_episode(env, OrbitPolicy(env, wind="estimated"), seed)[-1] for seed in range(3)]
+    by_heading = [_episode(env, OrbitPolicy(env), seed)[-1] for seed in range(3)]
+    assert all(f["is_success"] for f in estimated)
+    assert max(f["max_distance_m"] for f in estimated) < min(f["max_distance_m"] for f in by_heading)
+
+
 def test_landing_policy_lands_near_the_target_without_wind():
     env = gym.make("Parafoil9DOF-LandingZone-v0", frame_skip=5, wind_speed=(0.0, 0.0))
     misses = [_episode(env, LandingPolicy(env), seed)[-1]["distance_m"] for seed in range(5)]

@@ -1,6 +1,7 @@
 """Training and the benchmark on tiny budgets (no timing, no learning claims)."""
 
 import json
+import math
 import subprocess
 import sys
 
@@ -8,7 +9,10 @@ import numpy as np
 import pytest
 
 from agents import benchmark
+from agents.evaluation import evaluate
 from agents.training import load_hyperparams, train
+from baselines.policies import NDIHeadingPolicy
+from parafoil_env.envs.tasks.heading import min_time_error
 
 
 def test_unknown_algorithm_env_and_bad_file_give_clear_errors(tmp_path):
@@ -52,7 +56,7 @@ def test_quick_benchmark_runs_end_to_end(tmp_path):
     results = benchmark.main(["--quick", "--out", str(tmp_path), "--env", "Parafoil9DOF-LandingZone-v0",
                               "--conditions", "nominal"])
     entry = results["Parafoil9DOF-LandingZone-v0|nominal"]
-    assert {"random", "T-approach guidance + NDI", "ppo-seed0", "sac-seed0"} <= set(entry["controllers"])
+    assert {"random", "precision guidance + NDI", "ppo-seed0", "sac-seed0"} <= set(entry["controllers"])
     assert set(entry["rl"]) == {"ppo", "sac"}
     data = json.loads((tmp_path / "benchmark.json").read_text())
     miss = [r["miss_m"] for r in data["Parafoil9DOF-LandingZone-v0|nominal"]["controllers"]["random"]]
@@ -87,3 +91,17 @@ def test_ctrl_c_saves_a_checkpoint_and_returns(tmp_path, monkeypatch):
     saved = list((run / "checkpoints").glob("rl_model_*_steps.zip"))
     assert len(saved) == 1 and not (run / "final_model.zip").exists()
     assert list((run / "checkpoints").glob("rl_model_vecnormalize_*_steps.pkl"))
+
+
+def test_min_time_error_turns_at_the_rate_limit_and_scores_ndi_above_zero():
+    rate = math.radians(16.36)
+    command = np.r_[np.zeros(10), np.full(200, 90.0)]
+    ideal = min_time_error(command, 0.0, 0.1, rate, 1.0)
+    arrival = (np.flatnonzero(ideal[10:] == 0.0)[0] + 1) * 0.1
+    assert 90.0 / 16.36 + 0.5 <= arrival <= 90.0 / 16.36 + 1.1             # ramp up, cruise, ramp down
+    assert np.all(np.diff(ideal[10:]) <= 1e-12) and ideal.min() >= 0.0      # no overshoot
+    assert np.all(min_time_error(np.full(50, 30.0), 0.0, 0.1, rate, 1.0) == 0.0)
+    # the short way round: a 190 deg jump is a 170 deg turn the other way
+    assert min_time_error(np.r_[0.0, 190.0], 0.0, 0.1, rate, 1.0)[1] == pytest.approx(-170.0, abs=0.2)
+    rows = evaluate("Parafoil9DOF-Heading-v0", lambda e: NDIHeadingPolicy(e), "nominal", 4, 100_000)
+    assert all(0.0 < r["heading_excess_deg"] < 15.0 for r in rows)

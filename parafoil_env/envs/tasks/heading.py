@@ -119,3 +119,29 @@ def step_response(heading_error_deg, starts, dt, band_deg=5.0):
         first = np.sign(e[0]) or 1.0
         overshoot.append(max(0.0, float(np.max(-first * e))))
     return settle, overshoot
+
+
+def min_time_error(command_deg, first_error_deg, dt, rate_max, ramp_s):
+    """The heading error (deg) of an ideal minimum-time controller given the same commands
+    (`command_deg` sampled every `dt` s) and the same first error: a turn rate that ramps to
+    `rate_max` (rad/s, the canopy's steady maximum turn rate) in `ramp_s` s (the actuator's
+    travel time) and is brought back to zero on arrival (time-optimal with the rate and its
+    ramp bounded)."""
+    command = np.asarray(command_deg, dtype=float)
+    ideal = np.empty_like(command)
+    rate_max = math.degrees(rate_max)
+    accel = rate_max / ramp_s if ramp_s > 0 else math.inf
+    step = accel * dt
+    e, rate = float(first_error_deg), 0.0
+    for k in range(command.size):
+        if k > 0:
+            e = math.remainder(e + command[k] - command[k - 1], 360.0)
+        # the fastest rate from which the ramp still stops the turn on the command
+        brake = rate_max if accel == math.inf else min(rate_max, math.sqrt(2.0 * accel * abs(e)))
+        rate = min(max(math.copysign(brake, e), rate - step), rate + step)
+        if rate * e > 0 and abs(rate * dt) >= abs(e):
+            e, rate = 0.0, 0.0                # arrived
+        else:
+            e -= rate * dt
+        ideal[k] = e
+    return ideal
