@@ -58,7 +58,8 @@ def drops(condition, kwargs, n, base_seed):
     miss, vz, vh, ok, north, east = np.array([rows[i] for i in range(n)], dtype=float).T
     summary = {"cep50": np.percentile(miss, 50), "cep90": np.percentile(miss, 90), "cep99": np.percentile(miss, 99),
                "vz": vz.mean(), "vh": vh.mean(), "success": ok.mean(), "unreachable": int(np.sum(energy < 1.0)),
-               "marginal": int(np.sum(energy < 1.2)), "cep90_energetic": np.percentile(miss[energy >= 1.2], 90),
+               "marginal": int(np.sum(energy < 1.2)),
+               "cep90_energetic": np.percentile(miss[energy >= 1.2], 90) if np.any(energy >= 1.2) else math.nan,
                "wind_error": float(np.concatenate(errors).mean())}
     return summary, {"wind_speed": wind_speed, "miss": miss, "north": north, "east": east}
 
