@@ -22,13 +22,23 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import trim_mean
 
-from agents.evaluation import CONDITIONS, FRAME_SKIP, RandomController, SB3Controller, evaluate, make_eval_env
-from agents.training import run_name
+from agents.evaluation import (
+    CONDITIONS,
+    FRAME_SKIP,
+    REFERENCES,
+    RandomController,
+    SB3Controller,
+    evaluate,
+    make_eval_env,
+)
+from agents.hybrid import ResidualController
+from agents.training import ALGOS, run_name
 from baselines.landing import PrecisionLandingPolicy
 from baselines.policies import LandingPolicy, NDIHeadingPolicy, OrbitPolicy
 from parafoil_env.envs import ENV_IDS, task_for
 
-BASE_SEED = 100_000           # scenario seeds, disjoint from training and EvalCallback seeds
+BASE_SEED = 100_000           # test scenario seeds, disjoint from training and EvalCallback seeds
+VALIDATION_SEED = 300_000     # validation scenarios: choosing the pretrained seed, ablations (never the test set)
 # the score each task is ranked by (lower is better) and the columns of its table
 PRIMARY = {"heading": "heading_excess_deg", "height_loss": "time_s", "landing_zone": "miss_m"}
 COLUMNS = {
@@ -41,32 +51,50 @@ COLUMNS = {
 
 
 def analytic_controllers(env_id):
-    """The analytic rows of a task; the first after `random` is the reference RL is ranked against.
-    The references estimate the wind from the sensors; the oracle rows read the environment's
-    steady wind (an upper reference no real system has)."""
+    """The analytic rows of a task; the first after `random` is the reference RL is ranked against
+    (`evaluation.REFERENCES`: the wind estimated from the sensors). The oracle rows read the
+    environment's steady wind (an upper reference no real system has)."""
     task = task_for(env_id).name
-    out = {"random": lambda env: RandomController(env)}
+    name, reference = REFERENCES[task]
+    out = {"random": lambda env: RandomController(env), name: reference}
     if task == "heading":
-        out["NDI (best)"] = lambda env: NDIHeadingPolicy(env, "best", wind="estimated")
         out["NDI (paper)"] = lambda env: NDIHeadingPolicy(env, "paper", wind="estimated")
         out["NDI (best, oracle wind)"] = lambda env: NDIHeadingPolicy(env, "best")
     elif task == "height_loss":
-        out["orbit guidance + NDI"] = lambda env: OrbitPolicy(env, wind="estimated")
         out["orbit by heading (oracle wind)"] = lambda env: OrbitPolicy(env)
     else:
-        out["precision guidance + NDI"] = lambda env: PrecisionLandingPolicy(env)
         out["precision guidance (oracle wind)"] = lambda env: PrecisionLandingPolicy(env, wind="oracle")
         out["T-approach (oracle wind)"] = lambda env: LandingPolicy(env)
     return out
 
 
 def reference_name(env_id):
-    return list(analytic_controllers(env_id))[1]
+    return REFERENCES[task_for(env_id).name][0]
 
 
 def pretrained_path(algo, env_id):
     """agents/pretrained/<algo>_<task> (add .zip for the model, .pkl for its normalisation)."""
     return Path(__file__).parent / "pretrained" / f"{algo}_{task_for(env_id).short_name()}"
+
+
+def residual_scale(model_path):
+    """The residual scale a hybrid was trained with: its run's config.yml, or <pretrained>.yml."""
+    import yaml
+
+    model_path = Path(model_path)
+    for config in (model_path.with_name("config.yml"), model_path.with_suffix(".yml")):
+        if config.exists():
+            return float(yaml.safe_load(config.read_text())["hyperparameters"]["residual_scale"])
+    raise FileNotFoundError(f"no config.yml beside {model_path} to read the residual scale from")
+
+
+def controller_for(algo, env_id, model, norm):
+    """env -> controller for a trained agent (a residual hybrid flies on its reference)."""
+    if algo.endswith("_residual"):
+        scale = residual_scale(model)
+        return lambda env: ResidualController(env, algo, model, norm, scale, env_id)
+    agent = SB3Controller(algo, model, norm)
+    return lambda env: agent
 
 
 def find_models(runs, algo, env_id, seeds, pretrained):
@@ -133,18 +161,18 @@ def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_sk
             for name, make in analytic_controllers(env_id).items():
                 entry["controllers"][name] = evaluate(env_id, make, condition, n_episodes, base_seed, frame_skip)
             ref = score(entry["controllers"][reference_name(env_id)], PRIMARY[task], task)
-            for algo in () if baselines_only else ("ppo", "sac"):
+            for algo in () if baselines_only else ALGOS:
                 per_seed, wins = [], []
                 for label, model, norm in find_models(runs, algo, env_id, seeds, pretrained):
-                    ctl = SB3Controller(algo, model, norm)
-                    rows = evaluate(env_id, lambda env, c=ctl: c, condition, n_episodes, base_seed, frame_skip)
+                    rows = evaluate(env_id, controller_for(algo, env_id, model, norm), condition, n_episodes,
+                                    base_seed, frame_skip)
                     entry["controllers"][label] = rows
                     s = score(rows, PRIMARY[task], task)
                     per_seed.append(s)
                     wins.append(np.mean(s < ref))
                 if per_seed:
                     iqm, lo, hi = iqm_ci(per_seed)
-                    pooled_rows = [r for lab, rows in entry["controllers"].items() if lab.startswith(algo)
+                    pooled_rows = [r for lab, rows in entry["controllers"].items() if lab.split("-")[0] == algo
                                    for r in rows]
                     entry["rl"][algo] = {"iqm": iqm, "ci95": [lo, hi], "p_beats_reference": float(np.mean(wins)),
                                          "seeds": len(per_seed), "pooled": table_row(algo, pooled_rows, task)[1]}
@@ -181,7 +209,7 @@ def training_times(runs, env_ids, seeds):
     """Markdown table of the training runs' steps and wall-clock (from each run's train_time.txt)."""
     lines = ["| algorithm | task | seed | steps | wall-clock (min) |", "|---|---|---:|---:|---:|"]
     for env_id in env_ids:
-        for algo in ("ppo", "sac"):
+        for algo in ALGOS:
             for seed in seeds:
                 f = Path(runs) / run_name(algo, env_id, seed) / "train_time.txt"
                 if f.exists():
@@ -192,35 +220,41 @@ def training_times(runs, env_ids, seeds):
 
 
 def learning_curves(runs, env_ids, seeds, path):
+    """Evaluation return against environment steps and wall-clock, every algorithm and seed."""
     import csv
 
     import matplotlib.pyplot as plt
 
+    colors = dict(zip(ALGOS, ("tab:blue", "tab:red", "tab:green"), strict=True))
     fig, axes = plt.subplots(len(env_ids), 2, figsize=(11, 3.2 * len(env_ids)), squeeze=False)
     for row, env_id in enumerate(env_ids):
-        for algo, color in (("ppo", "tab:blue"), ("sac", "tab:red")):
+        for algo in ALGOS:
             for seed in seeds:
                 f = Path(runs) / run_name(algo, env_id, seed) / "progress.csv"
                 if not f.exists():
                     continue
                 with open(f) as fh:
-                    data = [r for r in csv.DictReader(fh) if r.get("eval/mean_reward")]
-                if not data:
+                    data = list(csv.DictReader(fh))
+                evals = [r for r in data if r.get("eval/mean_reward")]
+                timed = [r for r in data if r.get("time/time_elapsed")]
+                if not evals or not timed:
                     continue
-                steps = [float(r["time/total_timesteps"]) for r in data]
-                wall = [float(r["time/time_elapsed"]) / 60 if r.get("time/time_elapsed") else math.nan for r in data]
-                ret = [float(r["eval/mean_reward"]) for r in data]
+                steps = np.array([float(r["time/total_timesteps"]) for r in evals])
+                # SB3 logs evaluations and timings on different rows: wall-clock at an evaluation's step
+                wall = np.interp(steps, [float(r["time/total_timesteps"]) for r in timed],
+                                 [float(r["time/time_elapsed"]) / 60 for r in timed])
+                ret = [float(r["eval/mean_reward"]) for r in evals]
                 label = algo.upper() if seed == seeds[0] else None
-                axes[row, 0].plot(steps, ret, color=color, alpha=0.7, label=label)
-                axes[row, 1].plot(wall, ret, color=color, alpha=0.7, label=label)
+                axes[row, 0].plot(steps, ret, color=colors[algo], alpha=0.7, label=label)
+                axes[row, 1].plot(wall, ret, color=colors[algo], alpha=0.7, label=label)
         axes[row, 0].set_ylabel(f"{task_for(env_id).short_name()}\neval return")
         axes[row, 0].set_xlabel("environment steps")
-        axes[row, 1].set_xlabel("wall-clock (min, 2-core machine)")
+        axes[row, 1].set_xlabel("wall-clock (min, one core of the 2-core machine)")
         for ax in axes[row]:
             ax.grid(alpha=0.3)
             if ax.get_legend_handles_labels()[0]:
                 ax.legend(fontsize=8)
-    fig.suptitle("Learning curves (EvalCallback, deterministic policy, 8 fixed episodes)")
+    fig.suptitle("Learning curves (EvalCallback: deterministic policy, 16 fixed episodes of the training mix)")
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)
@@ -234,10 +268,9 @@ def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_S
     fig, axes = plt.subplots(1, len(env_ids), figsize=(5.5 * len(env_ids), 5), squeeze=False)
     for ax, env_id in zip(axes[0], env_ids, strict=True):
         makers = dict(analytic_controllers(env_id))
-        for algo in () if baselines_only else ("ppo", "sac"):
+        for algo in () if baselines_only else ALGOS:
             for label, model, norm in find_models(runs, algo, env_id, seeds, pretrained)[:1]:
-                ctl = SB3Controller(algo, model, norm)
-                makers[label] = lambda env, c=ctl: c
+                makers[label] = controller_for(algo, env_id, model, norm)
         for name, make in makers.items():
             env = make_eval_env(env_id, 1, "nominal", frame_skip)
             ctl = make(env)
@@ -266,24 +299,38 @@ def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_S
     plt.close(fig)
 
 
-def export_pretrained(results, runs, seeds):
-    """Copy the best training seed per task and algorithm (primary score) to agents/pretrained/."""
+def validation_scores(env_id, models, algo, n_episodes, frame_skip=FRAME_SKIP):
+    """{label: mean primary score over every condition} on the validation scenarios."""
+    task = task_for(env_id).name
+    return {label: float(np.mean([score(evaluate(env_id, controller_for(algo, env_id, model, norm), condition,
+                                                 n_episodes, VALIDATION_SEED, frame_skip), PRIMARY[task], task)
+                                  for condition in CONDITIONS]))
+            for label, model, norm in models}
+
+
+def export_pretrained(env_ids, runs, seeds, n_episodes):
+    """Copy the training seed with the best validation score (primary score, mean over the
+    conditions, scenarios VALIDATION_SEED... disjoint from the test scenarios) per task and
+    algorithm to agents/pretrained/, with its config (<name>.yml) and why (<name>.txt)."""
     import shutil
 
     dest = Path(__file__).parent / "pretrained"
     dest.mkdir(exist_ok=True)
-    for env_id in {k.split("|")[0] for k in results}:
-        task = task_for(env_id).name
-        nominal = results[f"{env_id}|nominal"]["controllers"]
-        for algo in ("ppo", "sac"):
+    for env_id in env_ids:
+        for algo in ALGOS:
             models = find_models(runs, algo, env_id, seeds, False)
             if not models:
                 continue
-            best = min(models, key=lambda m: np.mean(score(nominal[m[0]], PRIMARY[task], task)))
+            scores = validation_scores(env_id, models, algo, n_episodes)
+            best = min(models, key=lambda m: scores[m[0]])
             base = pretrained_path(algo, env_id)
             shutil.copy(best[1], base.with_suffix(".zip"))
             shutil.copy(best[2], base.with_suffix(".pkl"))
-            base.with_suffix(".txt").write_text(f"from {best[1]} ({best[0]})\n")
+            shutil.copy(Path(best[1]).with_name("config.yml"), base.with_suffix(".yml"))
+            listing = ", ".join(f"{label} {value:.4g}" for label, value in scores.items())
+            base.with_suffix(".txt").write_text(
+                f"from {best[1]} ({best[0]}): the best mean {PRIMARY[task_for(env_id).name]} over the conditions "
+                f"on {n_episodes} validation scenarios (seeds {VALIDATION_SEED}...): {listing}\n")
 
 
 def main(argv=None):
@@ -314,7 +361,7 @@ def main(argv=None):
         args.seeds = [0]
         args.episodes = min(args.episodes, 4)
         for env_id in args.env:
-            for algo, steps in (("ppo", 4096), ("sac", 600)):
+            for algo, steps in (("ppo", 4096), ("sac", 600), ("ppo_residual", 4096)):
                 train(algo, env_id, steps, 0, None, None, f"{args.runs}/{run_name(algo, env_id, 0)}",
                       progress_bar=False, checkpoint_freq=10**9)
     results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained,
@@ -330,7 +377,7 @@ def main(argv=None):
     trajectory_figure(args.env, args.runs, args.seeds, args.pretrained, args.out / "benchmark_trajectories.png",
                       base_seed=args.base_seed, baselines_only=args.baselines_only)
     if args.export_pretrained and not args.quick:
-        export_pretrained(results, args.runs, args.seeds)
+        export_pretrained(args.env, args.runs, args.seeds, args.episodes)
     print(table)
     return results
 

@@ -16,12 +16,13 @@ import numpy as np
 
 from agents.benchmark import pretrained_path
 from agents.evaluation import FRAME_SKIP, SB3Controller
+from agents.training import ALGOS
 from parafoil_env.envs import ENV_IDS
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--algo", choices=["ppo", "sac"], required=True)
+    parser.add_argument("--algo", choices=[a for a in ALGOS if not a.endswith("_residual")], required=True)
     parser.add_argument("--env", default="Parafoil9DOF-Heading-v0", choices=list(ENV_IDS.values()))
     parser.add_argument("--model", help="model .zip (default: agents/pretrained/<algo>_<task>.zip)")
     parser.add_argument("--vecnormalize", help="its VecNormalize .pkl (default: next to the model)")

@@ -15,6 +15,8 @@ import gymnasium as gym
 import numpy as np
 
 import parafoil_env  # noqa: F401  (registers the ids)
+from baselines.landing import PrecisionLandingPolicy
+from baselines.policies import NDIHeadingPolicy, OrbitPolicy
 from parafoil_env.envs.tasks import task_for
 from parafoil_env.envs.tasks.heading import min_time_error, step_response
 from parafoil_env.model import DELTA_A_MAX
@@ -33,6 +35,18 @@ CONDITIONS = {
     "strong": {"wind_speed": (0.0, 8.0), "turbulence_w20": 15.4},
     "mismatch": {"domain_randomization": MISMATCH},
 }
+# What the RL agents train on (the hyperparameter files' `train_on: benchmark`): one agent for all
+# four conditions, each episode with its own steady wind, turbulence intensity and plant.
+TRAINING_MIX = {"wind_speed": (0.0, 8.0), "turbulence_w20": (0.0, 15.4), "domain_randomization": MISMATCH}
+
+
+# Each task's analytic reference (the row RL is ranked against, and the base of the residual
+# hybrids): sensors only, the wind estimated (docs/GUIDANCE.md).
+REFERENCES = {
+    "heading": ("NDI (best)", lambda env: NDIHeadingPolicy(env, "best", wind="estimated")),
+    "height_loss": ("orbit guidance + NDI", lambda env: OrbitPolicy(env, wind="estimated")),
+    "landing_zone": ("precision guidance + NDI", lambda env: PrecisionLandingPolicy(env)),
+}
 
 
 def make_eval_env(env_id, n, condition, frame_skip=FRAME_SKIP):
@@ -45,7 +59,11 @@ class SB3Controller:
     """A trained SB3 model with its observation normalisation."""
 
     def __init__(self, algo, model_path, vecnormalize_path=None):
+        import torch
+
         from agents.training import algorithms
+
+        torch.set_num_threads(1)        # results to the last digit need a fixed thread count (training uses 1)
 
         self.model = algorithms()[algo].load(model_path, device="cpu")
         self.norm = None

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from agents.training import latest_checkpoint, load_hyperparams, run_name, train
+from agents.training import ALGOS, latest_checkpoint, load_hyperparams, run_name, train
 
 EXPERIMENT = "tune"
 MAX_FAILURES = 3
@@ -52,10 +52,11 @@ def run_trial(config):
     with open(run / "attempts.txt", "a") as fh:            # one line per start: retries are visible
         fh.write(f"{time.time():.3f} {os.getpid()}\n")
     started = time.time()
-    timesteps = int(config["timesteps"])
+    timesteps = config["timesteps"]                         # None: the hyperparameter file's budget
     if not (run / "final_model.zip").exists():
         overrides = dict(config.get("overrides") or {})
-        overrides.setdefault("eval_freq", max(1, timesteps // config.get("evaluations", 4)))
+        if timesteps is not None:
+            overrides.setdefault("eval_freq", max(1, int(timesteps) // config.get("evaluations", 4)))
 
         def report(steps, mean_reward):
             tune.report({"eval_mean_reward": mean_reward, "timesteps": steps})
@@ -157,10 +158,11 @@ def parse(argv=None):
 
     ids = list(ENV_IDS.values())
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--algos", nargs="+", default=["ppo", "sac"], choices=["ppo", "sac"])
+    parser.add_argument("--algos", nargs="+", default=["ppo", "sac"], choices=ALGOS)
     parser.add_argument("--envs", nargs="+", default=ids[:1], choices=ids)
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
-    parser.add_argument("--timesteps", type=int, required=True, help="environment steps per trial")
+    parser.add_argument("--timesteps", type=int, help="environment steps per trial (default: the hyperparameter "
+                        "file's n_timesteps and eval_freq; a value here evaluates 4 times per trial)")
     parser.add_argument("--env-kwargs", help="JSON merged into every trial's env_kwargs")
     parser.add_argument("--hyperparams", help="rl-zoo3-style YAML (default agents/hyperparams/<algo>.yml)")
     parser.add_argument("--out", type=Path, required=True, help="sweep directory (shared storage on a cluster)")
@@ -170,12 +172,14 @@ def parse(argv=None):
     parser.add_argument("--cpus-per-trial", type=int, default=1, help="CPUs per trial, also its torch threads")
     parser.add_argument("--checkpoint-freq", type=int, help="steps between a trial's checkpoints")
     parser.add_argument("--optimize", action="store_true", help="hyperparameter search instead of the matrix")
-    parser.add_argument("--algo", default="ppo", choices=["ppo", "sac"], help="--optimize: the algorithm")
+    parser.add_argument("--algo", default="ppo", choices=ALGOS, help="--optimize: the algorithm")
     parser.add_argument("--env", default=ids[0], choices=ids, help="--optimize: the environment")
     parser.add_argument("--trials", type=int, default=8, help="--optimize: number of trials")
     args = parser.parse_args(argv)
-    if args.cpus_per_trial < 1 or args.timesteps < 1:
+    if args.cpus_per_trial < 1 or (args.timesteps is not None and args.timesteps < 1):
         parser.error("--cpus-per-trial and --timesteps must be positive")
+    if args.optimize and args.timesteps is None:
+        parser.error("--optimize needs --timesteps (the search's budget per trial)")
     return args
 
 

@@ -21,15 +21,20 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_eval_episodes")
+RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_eval_episodes", "train_on",
+            "residual_scale")
+# "<algo>_residual": the algorithm as a residual on the task's reference controller (agents/hybrid.py)
+ALGOS = ("ppo", "sac", "ppo_residual")
 EVAL_SEED_OFFSET = 10_000
 CHECKPOINT = re.compile(r"rl_model_(\d+)_steps\.zip$")
 
 
 def algorithms():
+    """{name in ALGOS: its Stable-Baselines3 class}."""
     from stable_baselines3 import PPO, SAC
 
-    return {"ppo": PPO, "sac": SAC}
+    classes = {"ppo": PPO, "sac": SAC}
+    return {name: classes[name.removesuffix("_residual")] for name in ALGOS}
 
 
 def run_name(algo, env_id, seed):
@@ -58,19 +63,37 @@ def load_hyperparams(algo, env_id, path=None):
         raise ValueError(f"hyperparameter file {path} must map env ids to settings and contain {env_id!r}")
     entry = dict(table[env_id])
     for key, kind in (("n_timesteps", (int, float)), ("n_envs", int), ("env_kwargs", dict), ("normalize", dict),
-                      ("eval_freq", int), ("n_eval_episodes", int)):
+                      ("eval_freq", int), ("n_eval_episodes", int), ("train_on", str), ("residual_scale", float)):
         if key in entry and not isinstance(entry[key], kind):
             raise ValueError(f"{path}: {env_id}.{key} must be {kind}, got {entry[key]!r}")
     return entry
 
 
-def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None):
+def training_distribution(name):
+    """Environment keywords of a `train_on` entry: None (the env's defaults) or "benchmark"
+    (`agents.evaluation.TRAINING_MIX`: the benchmark's winds, turbulence and plant ranges)."""
+    if name is None:
+        return {}
+    if name != "benchmark":
+        raise ValueError(f"train_on must be 'benchmark' or absent, got {name!r}")
+    import json
+
+    from agents.evaluation import TRAINING_MIX
+
+    return json.loads(json.dumps(TRAINING_MIX))          # lists, as a YAML file would give them
+
+
+def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=None):
     from stable_baselines3.common.vec_env import VecMonitor
 
     from parafoil_env.envs.sb3 import ParafoilSB3VecEnv
 
     venv = ParafoilSB3VecEnv(env_id, num_envs=n_envs, reset_seed=reset_seed, **env_kwargs)
     venv.seed(seed)
+    if residual_scale is not None:
+        from agents.hybrid import ResidualVecEnv
+
+        venv = ResidualVecEnv(venv, residual_scale)
     return VecMonitor(venv, info_keywords=("is_success",) if "Heading" not in env_id else ())
 
 
@@ -106,13 +129,22 @@ def _monitor_state(monitor):
         "episode_count": monitor.episode_count}
 
 
-def _checkpoint_callback(save_freq, directory):
+def _checkpoint_callback(every_steps, directory):
+    """Checkpoint at the first rollout start after every `every_steps` steps: there the model has
+    trained on everything collected so far (a checkpoint taken inside a rollout would skip, on
+    resume, the gradient steps that followed it), so a resumed run continues exactly."""
     from stable_baselines3.common.callbacks import BaseCallback
 
     class Checkpoint(BaseCallback):
-        def _on_step(self):
-            if self.n_calls % save_freq == 0:
+        def _on_training_start(self):
+            self.next_save = (self.model.num_timesteps // every_steps + 1) * every_steps
+
+        def _on_rollout_start(self):
+            if self.model.num_timesteps >= self.next_save:
                 save_checkpoint(self.model, directory)
+                self.next_save = (self.model.num_timesteps // every_steps + 1) * every_steps
+
+        def _on_step(self):
             return True
 
     return Checkpoint()
@@ -167,9 +199,12 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     if algo not in algos:
         raise ValueError(f"unknown algorithm {algo!r}; choose from {sorted(algos)}")
     entry = {**load_hyperparams(algo, env_id, hyperparams), **(overrides or {})}
+    residual = entry.get("residual_scale")
+    if (residual is not None) != algo.endswith("_residual"):
+        raise ValueError(f"{algo}: residual_scale belongs to the *_residual algorithms (and they need it)")
     total = int(timesteps if timesteps is not None else entry.get("n_timesteps", 100_000))
     n_envs = int(n_envs if n_envs is not None else entry.get("n_envs", 1))
-    env_kwargs = {**entry.get("env_kwargs", {}), **(env_kwargs or {})}
+    env_kwargs = {**training_distribution(entry.get("train_on")), **entry.get("env_kwargs", {}), **(env_kwargs or {})}
     entry["env_kwargs"] = env_kwargs
     normalize = dict(entry.get("normalize", {}))
     eval_freq = max(1, int(entry.get("eval_freq", 10_000)) // n_envs)
@@ -181,9 +216,9 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     (run / "config.yml").write_text(yaml.safe_dump({"algo": algo, "env_id": env_id, "seed": seed, "n_envs": n_envs,
                                                     "timesteps": total, "hyperparameters": entry}))
     set_random_seed(seed)
-    venv = make_venv(env_id, n_envs, env_kwargs, seed)
+    venv = make_venv(env_id, n_envs, env_kwargs, seed, residual_scale=residual)
     eval_venv = make_venv(env_id, min(n_eval, 8), env_kwargs, seed + EVAL_SEED_OFFSET,
-                          reset_seed=seed + EVAL_SEED_OFFSET)
+                          reset_seed=seed + EVAL_SEED_OFFSET, residual_scale=residual)
     cls = algos[algo]
     if resume:
         paths = _paths(Path(resume).parent, int(CHECKPOINT.search(str(resume)).group(1)))
@@ -207,7 +242,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
                      best_model_save_path=str(run), deterministic=True, verbose=verbose,
                      callback_on_new_best=_save_best_normalization(run / "best_vecnormalize.pkl"),
                      callback_after_eval=None if on_evaluation is None else _after_evaluation(on_evaluation)),
-        _checkpoint_callback(max(1, (checkpoint_freq or 5 * eval_freq * n_envs) // n_envs), checkpoints),
+        _checkpoint_callback(max(1, checkpoint_freq or 5 * eval_freq * n_envs), checkpoints),
     ])
     remaining = total - model.num_timesteps
     started = time.time()
@@ -248,7 +283,7 @@ def _restore_state(model, venv, path):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description="Train PPO or SAC on a parafoil environment.")
-    parser.add_argument("--algo", required=True, choices=["ppo", "sac"])
+    parser.add_argument("--algo", required=True, choices=ALGOS)
     parser.add_argument("--env", default="Parafoil9DOF-Heading-v0", help="environment id")
     parser.add_argument("--timesteps", type=int, help="total environment steps (default: the file's n_timesteps)")
     parser.add_argument("--seed", type=int, default=0)

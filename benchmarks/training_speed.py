@@ -14,12 +14,12 @@ import time
 
 import yaml
 
-from agents.training import train
+from agents.training import ALGOS, train
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--algo", required=True, choices=["ppo", "sac"])
+    parser.add_argument("--algo", required=True, choices=ALGOS)
     parser.add_argument("--env", default="Parafoil9DOF-Heading-v0")
     parser.add_argument("--timesteps", type=int, default=100_000)
     parser.add_argument("--threads", type=int, default=1, help="torch threads")

@@ -33,7 +33,8 @@ def test_unknown_algorithm_env_and_bad_file_give_clear_errors(tmp_path):
 
 
 def test_training_writes_models_logs_and_checkpoints(tmp_path):
-    run = train("sac", timesteps=700, output=tmp_path / "sac", progress_bar=False, checkpoint_freq=500)
+    run = train("sac", timesteps=700, n_envs=1, output=tmp_path / "sac", progress_bar=False, checkpoint_freq=500,
+                overrides={"learning_starts": 100})
     for name in ("final_model.zip", "vecnormalize.pkl", "progress.csv", "config.yml"):
         assert (run / name).exists()
     assert list((run / "checkpoints").glob("rl_model_500_steps.zip"))
@@ -43,10 +44,11 @@ def test_resume_continues_like_an_uninterrupted_run(tmp_path):
     import torch
     from stable_baselines3 import SAC
 
-    full = train("sac", timesteps=900, seed=3, output=tmp_path / "full", progress_bar=False, checkpoint_freq=600)
-    part = train("sac", timesteps=900, seed=3, output=tmp_path / "part", progress_bar=False, checkpoint_freq=600)
+    short = {"n_envs": 1, "overrides": {"learning_starts": 100}, "progress_bar": False}
+    full = train("sac", timesteps=900, seed=3, output=tmp_path / "full", checkpoint_freq=600, **short)
+    part = train("sac", timesteps=900, seed=3, output=tmp_path / "part", checkpoint_freq=600, **short)
     resumed = train("sac", timesteps=900, seed=3, output=tmp_path / "part",
-                    resume=part / "checkpoints" / "rl_model_600_steps.zip", progress_bar=False, checkpoint_freq=10**6)
+                    resume=part / "checkpoints" / "rl_model_600_steps.zip", checkpoint_freq=10**6, **short)
     a = SAC.load(full / "final_model.zip").policy.state_dict()
     b = SAC.load(resumed / "final_model.zip").policy.state_dict()
     assert all(torch.allclose(a[k], b[k]) for k in a)
@@ -56,8 +58,9 @@ def test_quick_benchmark_runs_end_to_end(tmp_path):
     results = benchmark.main(["--quick", "--out", str(tmp_path), "--env", "Parafoil9DOF-LandingZone-v0",
                               "--conditions", "nominal"])
     entry = results["Parafoil9DOF-LandingZone-v0|nominal"]
-    assert {"random", "precision guidance + NDI", "ppo-seed0", "sac-seed0"} <= set(entry["controllers"])
-    assert set(entry["rl"]) == {"ppo", "sac"}
+    assert {"random", "precision guidance + NDI", "ppo-seed0", "sac-seed0", "ppo_residual-seed0"} \
+        <= set(entry["controllers"])
+    assert set(entry["rl"]) == {"ppo", "sac", "ppo_residual"}
     data = json.loads((tmp_path / "benchmark.json").read_text())
     miss = [r["miss_m"] for r in data["Parafoil9DOF-LandingZone-v0|nominal"]["controllers"]["random"]]
     assert len(miss) == 4 and np.isfinite(miss).all()
@@ -105,3 +108,27 @@ def test_min_time_error_turns_at_the_rate_limit_and_scores_ndi_above_zero():
     assert min_time_error(np.r_[0.0, 190.0], 0.0, 0.1, rate, 1.0)[1] == pytest.approx(-170.0, abs=0.2)
     rows = evaluate("Parafoil9DOF-Heading-v0", lambda e: NDIHeadingPolicy(e), "nominal", 4, 100_000)
     assert all(0.0 < r["heading_excess_deg"] < 15.0 for r in rows)
+
+
+def test_a_zero_residual_flies_the_reference_controller_exactly():
+    from agents.evaluation import REFERENCES
+    from agents.hybrid import ResidualVecEnv
+    from parafoil_env.envs.sb3 import ParafoilSB3VecEnv
+
+    env_id = "Parafoil9DOF-HeightLoss-v0"
+    alone = ParafoilSB3VecEnv(env_id, num_envs=3, frame_skip=5, wind_speed=(4.0, 7.0))
+    hybrid = ResidualVecEnv(ParafoilSB3VecEnv(env_id, num_envs=3, frame_skip=5, wind_speed=(4.0, 7.0)), 0.3)
+    alone.seed(7)
+    hybrid.seed(7)
+    reference = REFERENCES["height_loss"][1](alone)
+    obs, augmented = alone.reset(), hybrid.reset()
+    assert augmented.shape == (3, obs.shape[1] + 2) and hybrid.observation_space.contains(augmented[0])
+    for _ in range(200):
+        action, _ = reference.predict(obs)
+        np.testing.assert_array_equal(augmented[:, -2:], action)         # the reference's action is observed
+        obs, r1, d1, _ = alone.step(action)
+        augmented, r2, d2, _ = hybrid.step(np.zeros((3, 2)))
+        np.testing.assert_array_equal(augmented[:, :-2], obs)
+        np.testing.assert_array_equal(r1, r2)
+    with pytest.raises(ValueError, match="residual"):
+        train("ppo", timesteps=64, overrides={"residual_scale": 0.3}, progress_bar=False)

@@ -1,55 +1,34 @@
-# PPO hyperparameters per environment (rl-zoo3 style). Keys other than n_timesteps,
-# n_envs, env_kwargs, normalize, eval_freq and n_eval_episodes go to stable_baselines3.PPO.
-Parafoil9DOF-Heading-v0:
-  n_timesteps: 1000000
-  n_envs: 16
+# PPO hyperparameters per environment (rl-zoo3 style). Keys other than n_timesteps, n_envs,
+# env_kwargs, train_on, normalize, eval_freq and n_eval_episodes go to stable_baselines3.PPO.
+# train_on: benchmark = one agent for all benchmark conditions (agents/evaluation.py:TRAINING_MIX).
+# 64 envs x 128 steps per rollout, 5 epochs of 4 minibatches of 2048: 17-22k env-steps/s on one core
+# (benchmarks/training_speed.py; the former 16 x 256, 10 epochs of 256: 5.9k). Budgets from the
+# learning curves (docs/TRAINING.md).
+Parafoil9DOF-Heading-v0: &defaults
+  n_timesteps: 1500000
+  n_envs: 64
   policy: MlpPolicy
+  train_on: benchmark
   env_kwargs: {frame_skip: 5}
   normalize: {norm_obs: true, norm_reward: true}
-  n_steps: 256
-  batch_size: 256
-  n_epochs: 10
+  n_steps: 128
+  batch_size: 2048
+  n_epochs: 5
   gamma: 0.98
   gae_lambda: 0.95
   learning_rate: 3.0e-4
   clip_range: 0.2
   ent_coef: 0.0
   policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}
-  eval_freq: 50000
-  n_eval_episodes: 8
+  eval_freq: 100000
+  n_eval_episodes: 16
 
 Parafoil9DOF-HeightLoss-v0:
-  n_timesteps: 1000000
-  n_envs: 16
-  policy: MlpPolicy
-  env_kwargs: {frame_skip: 5}
-  normalize: {norm_obs: true, norm_reward: true}
-  n_steps: 256
-  batch_size: 256
-  n_epochs: 10
+  <<: *defaults
+  n_timesteps: 2000000
   gamma: 0.99
-  gae_lambda: 0.95
-  learning_rate: 3.0e-4
-  clip_range: 0.2
-  ent_coef: 0.0
-  policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}
-  eval_freq: 50000
-  n_eval_episodes: 8
 
 Parafoil9DOF-LandingZone-v0:
-  n_timesteps: 1000000
-  n_envs: 16
-  policy: MlpPolicy
-  env_kwargs: {frame_skip: 5}
-  normalize: {norm_obs: true, norm_reward: true}
-  n_steps: 256
-  batch_size: 256
-  n_epochs: 10
+  <<: *defaults
+  n_timesteps: 2000000
   gamma: 0.99
-  gae_lambda: 0.95
-  learning_rate: 3.0e-4
-  clip_range: 0.2
-  ent_coef: 0.0
-  policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}
-  eval_freq: 50000
-  n_eval_episodes: 8

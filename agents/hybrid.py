@@ -1,0 +1,79 @@
+"""Residual hybrids: an RL policy that corrects a task's analytic reference controller.
+
+The agent sees the environment's observation and the reference's action (two more entries), and
+its action, times `scale`, is added to the reference's (then clipped to the action box), so that
+an untrained agent (action about 0) flies the reference. Training wraps the SB3 vector env in
+`ResidualVecEnv`; evaluation wraps the trained model in `ResidualController`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import spaces
+from stable_baselines3.common.vec_env import VecEnvWrapper
+
+from agents.evaluation import REFERENCES, SB3Controller
+from parafoil_env.envs import task_for
+
+
+def reference_factory(env_id):
+    """The task's reference controller factory (`evaluation.REFERENCES`)."""
+    return REFERENCES[task_for(env_id).name][1]
+
+
+def augmented_space(space):
+    """The observation space with the reference's action (2 entries in [-1, 1]) appended."""
+    return spaces.Box(np.concatenate([space.low, -np.ones(2, dtype=np.float32)]),
+                      np.concatenate([space.high, np.ones(2, dtype=np.float32)]), dtype=np.float32)
+
+
+def combine(reference_action, residual, scale):
+    return np.clip(reference_action + scale * np.asarray(residual, dtype=np.float64), -1.0, 1.0).astype(np.float32)
+
+
+class ResidualVecEnv(VecEnvWrapper):
+    """`ResidualVecEnv(ParafoilSB3VecEnv(env_id, ...), scale)`: the reference acts, the agent
+    adds `scale` times its action. The reference reads the engine (it is bound to `venv`) once
+    per step, after the step, as it does when it flies alone. A terminal observation (the next
+    episode has begun in that row) carries a zero reference action."""
+
+    def __init__(self, venv, scale):
+        if not scale > 0:
+            raise ValueError(f"residual scale must be positive, got {scale!r}")
+        super().__init__(venv, observation_space=augmented_space(venv.observation_space))
+        self.reference = reference_factory(venv.env_id)(venv)
+        self.scale = float(scale)
+        self._reference_action = np.zeros((venv.num_envs, 2), dtype=np.float32)
+
+    def _augment(self, obs):
+        self._reference_action, _ = self.reference.predict(obs)
+        return np.concatenate([obs, self._reference_action], axis=1).astype(np.float32)
+
+    def reset(self):
+        return self._augment(self.venv.reset())
+
+    def step_async(self, actions):
+        self.venv.step_async(combine(self._reference_action, actions, self.scale))
+
+    def step_wait(self):
+        obs, rewards, dones, infos = self.venv.step_wait()
+        for i in np.flatnonzero(dones):
+            infos[i]["terminal_observation"] = np.concatenate([infos[i]["terminal_observation"],
+                                                               np.zeros(2, dtype=np.float32)])
+        return self._augment(obs), rewards, dones, infos
+
+
+class ResidualController:
+    """A trained residual agent on top of the reference controller bound to `env`."""
+
+    def __init__(self, env, algo, model_path, vecnormalize_path, scale, env_id):
+        self.reference = reference_factory(env_id)(env)
+        self.agent = SB3Controller(algo, model_path, vecnormalize_path)
+        self.scale = scale
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        reference, _ = self.reference.predict(observation)
+        obs = np.concatenate([np.atleast_2d(observation), np.atleast_2d(reference)], axis=1).astype(np.float32)
+        residual, _ = self.agent.predict(obs, deterministic=deterministic)
+        action = combine(np.atleast_2d(reference), residual, self.scale)
+        return (action[0] if np.ndim(observation) == 1 else action), state

@@ -1,0 +1,30 @@
+# Residual PPO on each task's analytic reference (agents/hybrid.py): the agent's action times
+# residual_scale is added to the reference's; the observation gains the reference's action.
+# Otherwise the settings of ppo.yml, with a smaller initial exploration (log_std_init -1.5).
+Parafoil9DOF-Heading-v0: &defaults
+  n_timesteps: 500000
+  n_envs: 64
+  policy: MlpPolicy
+  train_on: benchmark
+  residual_scale: 0.3
+  env_kwargs: {frame_skip: 5}
+  normalize: {norm_obs: true, norm_reward: true}
+  n_steps: 128
+  batch_size: 2048
+  n_epochs: 5
+  gamma: 0.98
+  gae_lambda: 0.95
+  learning_rate: 3.0e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: {net_arch: [64, 64], log_std_init: -1.5}
+  eval_freq: 100000
+  n_eval_episodes: 16
+
+Parafoil9DOF-HeightLoss-v0:
+  <<: *defaults
+  gamma: 0.99
+
+Parafoil9DOF-LandingZone-v0:
+  <<: *defaults
+  gamma: 0.99
