@@ -161,6 +161,8 @@ def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_sk
             for name, make in analytic_controllers(env_id).items():
                 entry["controllers"][name] = evaluate(env_id, make, condition, n_episodes, base_seed, frame_skip)
             ref = score(entry["controllers"][reference_name(env_id)], PRIMARY[task], task)
+            iqm, lo, hi = iqm_ci([ref])
+            entry["reference"] = {"name": reference_name(env_id), "iqm": iqm, "ci95": [lo, hi]}
             for algo in () if baselines_only else ALGOS:
                 per_seed, wins = [], []
                 for label, model, norm in find_models(runs, algo, env_id, seeds, pretrained):
@@ -202,6 +204,48 @@ def markdown(results, n_episodes, base_seed=BASE_SEED):
             lines.append(f"| **{algo.upper()} IQM ({rl['seeds']} seeds)**: {PRIMARY[task]} {rl['iqm']:.3g} "
                          f"[{rl['ci95'][0]:.3g}, {rl['ci95'][1]:.3g}], P(beat {reference_name(env_id)}) = "
                          f"{rl['p_beats_reference']:.2f} |" + " |" * len(cols))
+    return "\n".join(lines) + "\n"
+
+
+def verdict(rl, reference):
+    """'better' / 'worse' where the 95 % intervals of the IQMs do not overlap, else 'within 5 %' of
+    the reference's IQM or 'tie' (lower scores are better)."""
+    if rl["ci95"][1] < reference["ci95"][0]:
+        return "better"
+    if rl["ci95"][0] > reference["ci95"][1]:
+        return "worse"
+    return "within 5 %" if abs(rl["iqm"] - reference["iqm"]) <= 0.05 * abs(reference["iqm"]) else "tie"
+
+
+def headline(results):
+    """One line per task and condition: the reference's and each algorithm's IQM [95 % CI] of the
+    primary score, with the verdict against the reference (and CEP50 / CEP90 for landing)."""
+    algos = [a for a in ALGOS if any(a in e["rl"] for e in results.values())]
+    lines = ["| task | condition | score (lower is better) | reference | "
+             + " | ".join(a.upper().replace("_RESIDUAL", " residual") for a in algos) + " |",
+             "|---|---|---|---|" + "---|" * len(algos)]
+    for key, entry in results.items():
+        env_id, condition = key.split("|")
+        task = task_for(env_id).name
+
+        def cell(stats, rows, task=task):
+            text = f"{stats['iqm']:.3g} [{stats['ci95'][0]:.3g}, {stats['ci95'][1]:.3g}]"
+            if task == "landing_zone":
+                extra = landing_extras(rows)
+                text += f", CEP {extra['cep50_m']:.3g} / {extra['cep90_m']:.3g} m"
+            return text
+
+        ref = entry["reference"]
+        cells = [cell(ref, entry["controllers"][ref["name"]])]
+        for algo in algos:
+            rl = entry["rl"].get(algo)
+            if rl is None:
+                cells.append("-")
+                continue
+            pooled = [r for lab, rows in entry["controllers"].items() if lab.split("-")[0] == algo for r in rows]
+            cells.append(f"{cell(rl, pooled)}: {verdict(rl, ref)} ({rl['seeds']} seeds)")
+        lines.append(f"| {task_for(env_id).short_name()} | {condition} | {PRIMARY[task]} | {ref['name']}: "
+                     + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -336,8 +380,8 @@ def export_pretrained(env_ids, runs, seeds, n_episodes):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--episodes", type=int, default=50)
-    parser.add_argument("--runs", default="runs", help="training run directories")
-    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="training seeds")
+    parser.add_argument("--runs", default="runs/final", help="training run directories (the sweep's --out)")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4], help="training seeds")
     parser.add_argument("--out", type=Path, default=Path("docs"))
     parser.add_argument("--pretrained", action="store_true", help="evaluate agents/pretrained/ instead of --runs")
     parser.add_argument("--quick", action="store_true", help="tiny training and evaluation, end to end")
@@ -370,8 +414,10 @@ def main(argv=None):
     table = markdown(results, args.episodes, args.base_seed)
     times = "" if args.pretrained or args.baselines_only else \
         "\n## Training runs\n\n" + training_times(args.runs, args.env, args.seeds)
-    (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{table}\nEvaluation time {time.time() - started:.0f} s.\n"
-                                           + times)
+    summary = "" if args.baselines_only else f"## Headline: IQM [95 % CI], verdict against the reference\n\n" \
+        f"{headline(results)}\n## All rows\n\n"
+    (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{summary}{table}\nEvaluation time "
+                                           f"{time.time() - started:.0f} s.\n" + times)
     if not (args.pretrained or args.baselines_only):
         learning_curves(args.runs, args.env, args.seeds, args.out / "learning_curves.png")
     trajectory_figure(args.env, args.runs, args.seeds, args.pretrained, args.out / "benchmark_trajectories.png",
@@ -379,6 +425,8 @@ def main(argv=None):
     if args.export_pretrained and not args.quick:
         export_pretrained(args.env, args.runs, args.seeds, args.episodes)
     print(table)
+    if not args.baselines_only:
+        print(headline(results))
     return results
 
 
