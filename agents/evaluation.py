@@ -55,6 +55,9 @@ def make_eval_env(env_id, n, condition, frame_skip=FRAME_SKIP):
                         **CONDITIONS[condition])
 
 
+CHUNK = 64                # rows per network evaluation (SB3Controller.predict)
+
+
 class SB3Controller:
     """A trained SB3 model with its observation normalisation."""
 
@@ -72,8 +75,18 @@ class SB3Controller:
                 self.norm = pickle.load(fh)
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        """Actions for a batch; row i of the batch goes through the network at row i % CHUNK of a
+        block of CHUNK rows (zero-padded), so that its action is the same float for float whatever
+        the batch size (the linear algebra's rounding depends on the block it is computed in)."""
         obs = self.norm.normalize_obs(observation) if self.norm is not None else observation
-        return self.model.predict(obs, state=state, episode_start=episode_start, deterministic=deterministic)
+        obs = np.asarray(obs, dtype=np.float32)
+        if obs.ndim == 1:
+            return self.predict(obs[None], state, episode_start, deterministic)[0][0], state
+        padded = np.zeros((-(-len(obs) // CHUNK) * CHUNK, obs.shape[1]), dtype=np.float32)
+        padded[:len(obs)] = obs
+        blocks = padded.reshape(-1, CHUNK, obs.shape[1])
+        actions = np.concatenate([self.model.predict(block, deterministic=deterministic)[0] for block in blocks])
+        return actions[:len(obs)], state
 
 
 class RandomController:
