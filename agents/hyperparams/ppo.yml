@@ -27,6 +27,9 @@ Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
   n_timesteps: 2000000
   gamma: 0.99
+  # the 'outside' term x5 (default 1): better on validation scenarios in every condition but
+  # wind+turbulence (a tie), docs/TRAINING.md
+  env_kwargs: {frame_skip: 5, reward_weights: {outside: 5.0}}
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
