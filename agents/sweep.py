@@ -127,6 +127,8 @@ def summarize(results, out):
     """DIR/sweep.json: every trial with its status, final evaluation and wall-clock."""
     rows = []
     for result in results:
+        if result.config is None:               # a trial an interrupt left unstarted
+            continue
         config = flat(result.config)
         metrics = result.metrics or {}
         status = "ERROR" if result.error else "TERMINATED" if metrics.get("done") else "INCOMPLETE"
