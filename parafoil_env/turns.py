@@ -67,11 +67,18 @@ def continue_turns(model, glide_state, delta_s, delta_a_values):
     return rows
 
 
+_MAX_TURN_RATES: dict = {}
+
+
 def max_turn_rate(model, delta_s=0.0, steps=4):
     """The steady turn rate (rad/s) at full asymmetric brake (continued from the glide at
-    `delta_s`): the fastest steady turn the canopy has (16.4 deg/s at zero brake, rigging 9 deg)."""
+    `delta_s`): the fastest steady turn the canopy has (16.4 deg/s at zero brake, rigging 9 deg).
+    Cached by parameter set (a trim and a continuation cost about 0.2 s)."""
     from parafoil_env.trim import find_trim
 
-    glide = next(t for t in find_trim(model, float(delta_s)) if t.stable).state
-    turns = continue_turns(model, glide, delta_s, np.linspace(DELTA_A_MAX / steps, DELTA_A_MAX, steps))
-    return abs(turns[-1]["omega"])
+    key = (model.params, float(delta_s), steps)
+    if key not in _MAX_TURN_RATES:
+        glide = next(t for t in find_trim(model, float(delta_s)) if t.stable).state
+        turns = continue_turns(model, glide, delta_s, np.linspace(DELTA_A_MAX / steps, DELTA_A_MAX, steps))
+        _MAX_TURN_RATES[key] = abs(turns[-1]["omega"])
+    return _MAX_TURN_RATES[key]
