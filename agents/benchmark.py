@@ -228,22 +228,17 @@ def headline(results):
         env_id, condition = key.split("|")
         task = task_for(env_id).name
 
-        def cell(stats, rows, task=task):
+        def cell(stats, cells, task=task):
             text = f"{stats['iqm']:.3g} [{stats['ci95'][0]:.3g}, {stats['ci95'][1]:.3g}]"
             if task == "landing_zone":
-                extra = landing_extras(rows)
-                text += f", CEP {extra['cep50_m']:.3g} / {extra['cep90_m']:.3g} m"
+                text += f", CEP {cells['cep50_m']:.3g} / {cells['cep90_m']:.3g} m"
             return text
 
         ref = entry["reference"]
-        cells = [cell(ref, entry["controllers"][ref["name"]])]
+        cells = [cell(ref, table_row(ref["name"], entry["controllers"][ref["name"]], task)[1])]
         for algo in algos:
             rl = entry["rl"].get(algo)
-            if rl is None:
-                cells.append("-")
-                continue
-            pooled = [r for lab, rows in entry["controllers"].items() if lab.split("-")[0] == algo for r in rows]
-            cells.append(f"{cell(rl, pooled)}: {verdict(rl, ref)} ({rl['seeds']} seeds)")
+            cells.append("-" if rl is None else f"{cell(rl, rl['pooled'])}: {verdict(rl, ref)} ({rl['seeds']} seeds)")
         lines.append(f"| {task_for(env_id).short_name()} | {condition} | {PRIMARY[task]} | {ref['name']}: "
                      + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
