@@ -6,12 +6,14 @@ energy-management point (EMP) downwind of the target (a final leg of `min_leg_m`
 there is more height than the final approach needs, then fly the final approach into the
 wind. The loiter (or the way to it) is left as soon as one more loop would leave the canopy
 below the final's planned glide (with the turn onto it), so that the final starts with at most
-one loop of excess height. On final the symmetric brake controls the glide slope: at every step the
-pre-stall brake whose ground glide ratio (from the model's glide polar and the wind estimate)
-carries the canopy from its height to the flare point, planned at `plan_brake` so that the
-brake can both stretch and steepen the glide; height beyond what full pre-stall brake can
-burn is burnt by S-turns (course offsets of up to `s_turn_deg`, alternating every
-`s_turn_period_s`). The heading loop (NDI, `baselines.ndi`) flies ground
+one loop of excess height. On final the symmetric brake controls the glide slope. Above
+`predict_below_m` it is the pre-stall brake whose ground glide ratio (from the model's glide polar
+and the wind estimate) carries the canopy to the target, planned at `plan_brake` so that the brake
+can both stretch and steepen the glide; below, it is found by shooting: the nominal 9-DOF model
+flown to the ground with each candidate brake held and the flare (`baselines.touchdown`), so that
+the pitch response to a brake change and the flare's travel are in the plan. Height beyond what
+full pre-stall brake can burn is burnt by S-turns (course offsets of up to `s_turn_deg`,
+alternating every `s_turn_period_s`). The heading loop (NDI, `baselines.ndi`) flies ground
 courses, crab-corrected for the wind. At `flare_height_m` of payload height the brakes go to
 `flare_brake` (the flare), timed from the model (docs/GUIDANCE.md measures it).
 """
@@ -24,6 +26,8 @@ import numpy as np
 
 from baselines.glide_polar import glide_polar
 from baselines.policies import EnginePolicy, downwind_direction, heading_for_course, orbit_heading
+from baselines.touchdown import TouchdownPredictor
+from parafoil_env.envs.core import rotate_heading
 
 HOMING, LOITER, FINAL, FLARE = range(4)
 PHASES = ("homing", "loiter", "final", "flare")
@@ -37,9 +41,10 @@ class PrecisionLandingPolicy(EnginePolicy):
 
     def __init__(self, env, variant="best", wind="estimated", final_leg_m=200.0, min_leg_m=120.0, loiter_radius_m=40.0,
                  plan_brake=0.5, turn_rate=0.26, turn_sink=5.7, margin_m=10.0, flare_height_m=4.0,
-                 flare_brake=1.0, flare_lead_m=8.0, capture_m=25.0, loiter_rate=0.2, align_deg=30.0,
+                 flare_brake=1.0, flare_lead_m=0.0, capture_m=25.0, loiter_rate=0.2, align_deg=30.0,
                  s_turn_deg=60.0, s_turn_period_s=12.0, turn_radius_m=33.0, efficiency_tau_s=8.0,
-                 gust_penalty=0.11, speed_up_m=0.0):
+                 gust_penalty=0.11, speed_up_m=0.0, predict_below_m=150.0, predict_period_s=1.0,
+                 predict_gust_scale=2.0):
         super().__init__(env, variant, wind)
         self.polar = glide_polar(self.engine.sim.model)
         self.final_leg_m, self.min_leg_m = final_leg_m, min_leg_m
@@ -61,12 +66,56 @@ class PrecisionLandingPolicy(EnginePolicy):
         self.leg = np.full(n, final_leg_m)
         self.aligned = np.zeros(n, dtype=bool)     # on final: has reached the final course once
         self.returning = np.zeros(n, dtype=bool)   # sent back from the final: fly through the EMP
+        # below `predict_below_m` the final's brake comes from shooting the nominal model to the ground
+        self.predict_below_m, self.predict_every = predict_below_m, max(1, round(predict_period_s / self.engine.dt))
+        self.predictor = TouchdownPredictor(self.engine.sim.model, self.engine.sim.rates, self.polar.brakes[::2],
+                                            flare_height_m, flare_brake)
+        self.planned_brake = np.full(n, math.nan)
+        self.planned_progress = np.ones(n)
+        self.predict_gust_scale = predict_gust_scale
+        self.final_steps = np.zeros(n, dtype=int)
 
     def start_episode(self, i):
         self.phase[i] = HOMING
         self.efficiency[i] = 1.0
         self.leg[i] = self.final_leg_m
         self.returning[i] = False
+        self.planned_brake[i] = math.nan
+
+    def _predicted_brake(self, i, x, wind, target, course):
+        """(brake, progress): the brake whose predicted touchdown (`TouchdownPredictor`, from the state
+        turned onto the course's heading) lies on the target along the final course, interpolated
+        between candidates; zero brake when all fall short; the steepest when all are long, with
+        the fraction of its travel along the course that reaches the target (1 when not long).
+        Re-planned every `predict_period_s`, held in between."""
+        if self.final_steps[i] % self.predict_every == 0 or math.isnan(self.planned_brake[i]):
+            airspeed_h = float(np.interp(self.engine.sim.B[i, 0], self.polar.brakes, self.polar.airspeed_h))
+            psi = heading_for_course(course, wind, airspeed_h)
+            air = x.copy()
+            air[15:18] -= wind                                          # turn the air-relative velocity
+            on_course = rotate_heading(air, math.remainder(psi - x[8], 2 * math.pi))
+            on_course[15:18] += wind
+            land = self.predictor(on_course, self.engine.sim.B[i], wind)
+            # the travel along the course, less the turbulence margin (the gusts' expected glide loss)
+            gusts = 1.0 - self.gust_penalty * self.estimator.gust_sigma[i] * self.predict_gust_scale
+            c, s = math.cos(course), math.sin(course)
+            along = ((x[0] - target[0]) * c + (x[1] - target[1]) * s
+                     + gusts * ((land[:, 0] - x[0]) * c + (land[:, 1] - x[1]) * s))
+            along = np.where(np.isnan(along), -np.inf, along)          # not reached: short
+            brakes = self.predictor.brakes
+            if along[0] <= 0.0:
+                brake = 0.0
+            elif along[-1] >= 0.0:
+                brake = float(brakes[-1])
+            else:
+                k = int(np.argmax(along < 0.0))                         # first candidate that is short
+                brake = float(brakes[k - 1] + (brakes[k] - brakes[k - 1]) * along[k - 1] / (along[k - 1] - along[k]))
+            # too long even at the steepest brake: the fraction of its travel to keep (the S-turns' cos)
+            here = (x[0] - target[0]) * c + (x[1] - target[1]) * s
+            self.planned_brake[i] = brake
+            self.planned_progress[i] = min(max(-here / max(along[-1] - here, 1e-6), 0.0), 1.0)
+        self.final_steps[i] += 1
+        return self.planned_brake[i], self.planned_progress[i]
 
     def _ratio_at(self, brake, tailwind):
         """The ground glide ratio the current row can expect: the polar's times its learnt efficiency."""
@@ -148,6 +197,8 @@ class PrecisionLandingPolicy(EnginePolicy):
         phase = self.phase[i]
         if phase != FINAL:
             self.aligned[i] = False
+            self.planned_brake[i] = math.nan
+            self.final_steps[i] = 0
         if phase == FLARE:
             delta_s, course = self.flare_brake, self.final_course[i]
         elif phase == FINAL:
@@ -158,15 +209,19 @@ class PrecisionLandingPolicy(EnginePolicy):
             speed_up = max(min(self.speed_up_m, height) - flare, 0.0)
             above = max(height - flare - speed_up - (0.0 if self.aligned[i] else turn_cost), 1.0)
             ratio = max(dist - speed_up * self._ratio_at(0.0, tail), 0.0) / above / self.efficiency[i]
-            if not self.aligned[i] and dist > self.capture_m or height <= self.speed_up_m:
+            turning = not self.aligned[i] and dist > self.capture_m or height <= self.speed_up_m
+            if turning:
                 delta_s = 0.0                   # turning onto the course, or gathering speed for the flare
             else:
                 delta_s = self.polar.brake_for_ratio(ratio, tail) if dist > 1.0 else self.polar.brakes[-1]
             steepest = self._ratio_at(self.polar.brakes[-1], tail)
             course = self.final_course[i]
-            if ratio < steepest and dist > self.capture_m:      # too high for the brake: S-turns
+            progress = min(1.0, ratio / steepest) if steepest > 0.0 else 1.0
+            if not turning and height <= self.predict_below_m:
+                delta_s, progress = self._predicted_brake(i, x, wind, target, course)
+            if progress < 1.0 and dist > self.capture_m:         # too high for the brake: S-turns
                 # flying at an offset theta from the course, progress is cos(theta) of the path
-                weave = min(math.acos(min(1.0, ratio / steepest)), self.s_turn)
+                weave = min(math.acos(progress), self.s_turn)
                 side = 1.0 if (e.sim.t[i] // self.s_turn_period_s) % 2 == 0 else -1.0
                 course = course + side * weave
         elif phase == LOITER:

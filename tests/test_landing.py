@@ -7,8 +7,11 @@ import pytest
 import parafoil_env  # noqa: F401
 from baselines.glide_polar import glide_polar
 from baselines.landing import PrecisionLandingPolicy
+from baselines.touchdown import TouchdownPredictor
 from baselines.wind_estimate import WindEstimator, measure
 from parafoil_env import ParafoilModel
+from parafoil_env.envs.core import Simulator
+from parafoil_env.envs.tasks.base import payload_height_and_velocity
 
 LANDING = "Parafoil9DOF-LandingZone-v0"
 
@@ -58,3 +61,22 @@ def test_precision_landing_lands_near_the_target_in_steady_wind():
             misses[i] = info["final_info"]["distance_m"][i]
             done[i] = True
     assert np.median(misses) < 15.0 and np.percentile(misses, 75) < 40.0
+
+
+def test_touchdown_predictor_lands_where_the_simulator_does():
+    """Holding each candidate brake (flare at 4 m) from a glide in wind: the predictor's touchdown
+    is the simulator's to the last digit, and more brake lands shorter."""
+    brakes = np.array([0.0, 0.3, 0.6, 0.7])
+    sim = Simulator(brakes.size)
+    rng = np.random.default_rng(0)
+    for i in range(brakes.size):
+        sim.reset_row(i, rng, height=60.0, heading=0.5, wind=(-2.0, 1.0, 0.0))
+    predicted = TouchdownPredictor(sim.model, sim.rates, brakes, 4.0, 1.0)(sim.X[0], sim.B[0], sim.W[0])
+    landed, done = np.zeros((brakes.size, 2)), np.zeros(brakes.size, dtype=bool)
+    while not done.all():
+        height = np.array([payload_height_and_velocity(sim.X[i], sim.P[i])[0] for i in range(brakes.size)])
+        for i in np.flatnonzero((height <= 0.0) & ~done):
+            landed[i], done[i] = sim.X[i, :2], True
+        sim.advance(np.c_[np.where(height <= 4.0, 1.0, brakes), np.zeros(brakes.size)])
+    assert np.array_equal(predicted[:, :2], landed)
+    assert np.all(np.diff(np.hypot(*predicted[:, :2].T)) < 0.0)            # released at (0, 0)

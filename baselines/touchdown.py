@@ -1,0 +1,71 @@
+"""Model-predictive touchdown: where the canopy lands if it holds a symmetric brake from now on.
+
+The precision final (baselines.landing) chooses its brake by shooting: from the current state it
+flies the nominal 9-DOF model (Eqs. 1-4, RK4 at DT, the actuator's rate limit) with each
+candidate brake held, in the estimated steady wind, the flare at the flare height included,
+down to a payload height of zero. This accounts for what a steady glide polar cannot: the pitch
+response to a brake change (releasing the brake first costs height) and the flare's own travel.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from parafoil_env import dynamics as dyn
+from parafoil_env.envs.tasks.base import payload_height_and_velocity
+from parafoil_env.model import DT
+
+
+@njit(cache=True, error_model="numpy")
+def fly_to_ground(x0, b0, brakes, wind, flare_height, flare_brake, rates, p, knots, coef, levels, max_steps, out):
+    """For each candidate in `brakes` (K,): hold it (asymmetric brake to zero) from state x0 (18,) with
+    brakes b0 (2,) until the payload's height reaches zero, the brake switching to `flare_brake` at
+    `flare_height`. out (K, 3) receives the touchdown's joint north, east (m) and the time taken (s);
+    NaN where the ground is not reached in `max_steps` steps or the state diverges."""
+    k = np.empty((4, 18))
+    xs = np.empty(18)
+    nxt = np.empty(18)
+    u = np.empty((3, 2))
+    x = np.empty(18)
+    for c in range(brakes.shape[0]):
+        x[:] = x0
+        bs, ba = b0[0], b0[1]
+        out[c, 0] = out[c, 1] = out[c, 2] = math.nan
+        for step in range(max_steps):
+            height, _ = payload_height_and_velocity(x, p)
+            if not math.isfinite(height):
+                break
+            if height <= 0.0:
+                out[c, 0], out[c, 1], out[c, 2] = x[0], x[1], step * DT
+                break
+            target = flare_brake if height <= flare_height else brakes[c]
+            bs += min(max(target - bs, -rates[0] * DT), rates[0] * DT)
+            ba += min(max(-ba, -rates[1] * DT), rates[1] * DT)
+            for s in range(3):
+                u[s, 0], u[s, 1] = bs, ba
+            dyn.rk4_one(x, u, wind, DT, p, knots, coef, levels, k, xs, nxt)
+            x[:] = nxt
+
+
+class TouchdownPredictor:
+    """Touchdown points of candidate brakes for a `ParafoilModel` (the guidance's own, nominal one)
+    and an actuator with `rates` (per second, as `Simulator.rates`)."""
+
+    def __init__(self, model, rates, brakes, flare_height_m, flare_brake, horizon_s=120.0):
+        self.model, self.rates = model, np.asarray(rates, dtype=float)
+        self.brakes = np.asarray(brakes, dtype=float)
+        self.flare_height_m = -1.0 if flare_height_m is None else float(flare_height_m)
+        self.flare_brake = float(flare_brake)
+        self.max_steps = int(round(horizon_s / DT))
+        self._out = np.empty((self.brakes.size, 3))
+
+    def __call__(self, x, b, wind):
+        """(K, 3): touchdown north, east and time per candidate brake from state x with brakes b in
+        the steady wind (north, east, down) m/s."""
+        fly_to_ground(np.asarray(x, dtype=float), np.asarray(b, dtype=float), self.brakes,
+                      np.asarray(wind, dtype=float), self.flare_height_m, self.flare_brake, self.rates,
+                      self.model.packed, *self.model.tables, self.max_steps, self._out)
+        return self._out.copy()
