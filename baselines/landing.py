@@ -40,10 +40,10 @@ class PrecisionLandingPolicy(EnginePolicy):
     steady wind: an upper reference). `flare_height_m=None` switches the flare off."""
 
     def __init__(self, env, variant="best", wind="estimated", final_leg_m=200.0, min_leg_m=120.0, loiter_radius_m=40.0,
-                 plan_brake=0.5, turn_rate=0.26, turn_sink=5.7, margin_m=10.0, flare_height_m=4.0,
+                 plan_brake=0.5, turn_rate=0.26, turn_sink=5.7, margin_m=10.0, flare_height_m=6.0,
                  flare_brake=1.0, flare_lead_m=0.0, capture_m=25.0, loiter_rate=0.2, align_deg=30.0,
                  s_turn_deg=60.0, s_turn_period_s=12.0, turn_radius_m=33.0, efficiency_tau_s=8.0,
-                 gust_penalty=0.11, speed_up_m=0.0, predict_below_m=150.0, predict_period_s=1.0,
+                 gust_penalty=0.11, speed_up_m=20.0, predict_below_m=150.0, predict_period_s=1.0,
                  predict_gust_scale=2.0):
         super().__init__(env, variant, wind)
         self.polar = glide_polar(self.engine.sim.model)
@@ -69,7 +69,7 @@ class PrecisionLandingPolicy(EnginePolicy):
         # below `predict_below_m` the final's brake comes from shooting the nominal model to the ground
         self.predict_below_m, self.predict_every = predict_below_m, max(1, round(predict_period_s / self.engine.dt))
         self.predictor = TouchdownPredictor(self.engine.sim.model, self.engine.sim.rates, self.polar.brakes[::2],
-                                            flare_height_m, flare_brake)
+                                            flare_height_m, flare_brake, speed_up_m)
         self.planned_brake = np.full(n, math.nan)
         self.planned_progress = np.ones(n)
         self.predict_gust_scale = predict_gust_scale

@@ -20,11 +20,13 @@ from parafoil_env.model import DT
 
 
 @njit(cache=True, error_model="numpy")
-def fly_to_ground(x0, b0, brakes, wind, flare_height, flare_brake, rates, p, knots, coef, levels, max_steps, out):
+def fly_to_ground(x0, b0, brakes, wind, speed_up_height, flare_height, flare_brake, rates, p, knots, coef, levels,
+                  max_steps, out):
     """For each candidate in `brakes` (K,): hold it (asymmetric brake to zero) from state x0 (18,) with
-    brakes b0 (2,) until the payload's height reaches zero, the brake switching to `flare_brake` at
-    `flare_height`. out (K, 3) receives the touchdown's joint north, east (m) and the time taken (s);
-    NaN where the ground is not reached in `max_steps` steps or the state diverges."""
+    brakes b0 (2,) until the payload's height reaches zero, the brake released at `speed_up_height` and
+    switched to `flare_brake` at `flare_height`. out (K, 3) receives the touchdown's joint north, east
+    (m) and the time taken (s); NaN where the ground is not reached in `max_steps` steps or the state
+    diverges."""
     k = np.empty((4, 18))
     xs = np.empty(18)
     nxt = np.empty(18)
@@ -41,7 +43,7 @@ def fly_to_ground(x0, b0, brakes, wind, flare_height, flare_brake, rates, p, kno
             if height <= 0.0:
                 out[c, 0], out[c, 1], out[c, 2] = x[0], x[1], step * DT
                 break
-            target = flare_brake if height <= flare_height else brakes[c]
+            target = flare_brake if height <= flare_height else 0.0 if height <= speed_up_height else brakes[c]
             bs += min(max(target - bs, -rates[0] * DT), rates[0] * DT)
             ba += min(max(-ba, -rates[1] * DT), rates[1] * DT)
             for s in range(3):
@@ -52,13 +54,15 @@ def fly_to_ground(x0, b0, brakes, wind, flare_height, flare_brake, rates, p, kno
 
 class TouchdownPredictor:
     """Touchdown points of candidate brakes for a `ParafoilModel` (the guidance's own, nominal one)
-    and an actuator with `rates` (per second, as `Simulator.rates`)."""
+    and an actuator with `rates` (per second, as `Simulator.rates`); zero brake below `speed_up_m`
+    of payload height, `flare_brake` below `flare_height_m` (None: no flare)."""
 
-    def __init__(self, model, rates, brakes, flare_height_m, flare_brake, horizon_s=120.0):
+    def __init__(self, model, rates, brakes, flare_height_m, flare_brake, speed_up_m=0.0, horizon_s=120.0):
         self.model, self.rates = model, np.asarray(rates, dtype=float)
         self.brakes = np.asarray(brakes, dtype=float)
         self.flare_height_m = -1.0 if flare_height_m is None else float(flare_height_m)
         self.flare_brake = float(flare_brake)
+        self.speed_up_m = float(speed_up_m)
         self.max_steps = int(round(horizon_s / DT))
         self._out = np.empty((self.brakes.size, 3))
 
@@ -66,6 +70,6 @@ class TouchdownPredictor:
         """(K, 3): touchdown north, east and time per candidate brake from state x with brakes b in
         the steady wind (north, east, down) m/s."""
         fly_to_ground(np.asarray(x, dtype=float), np.asarray(b, dtype=float), self.brakes,
-                      np.asarray(wind, dtype=float), self.flare_height_m, self.flare_brake, self.rates,
+                      np.asarray(wind, dtype=float), self.speed_up_m, self.flare_height_m, self.flare_brake, self.rates,
                       self.model.packed, *self.model.tables, self.max_steps, self._out)
         return self._out.copy()

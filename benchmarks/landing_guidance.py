@@ -22,8 +22,9 @@ from baselines.glide_polar import glide_polar
 from baselines.landing import PrecisionLandingPolicy
 
 LANDING = "Parafoil9DOF-LandingZone-v0"
-VARIANTS = {"estimated wind, flare 4 m": {}, "oracle wind, flare 4 m": {"wind": "oracle"},
-            "estimated wind, no flare": {"flare_height_m": None}}
+VARIANTS = {"estimated wind, speed-up 20 m, flare 6 m": {}, "oracle wind, speed-up 20 m, flare 6 m": {"wind": "oracle"},
+            "estimated wind, flare 4 m, no speed-up": {"flare_height_m": 4.0, "speed_up_m": 0.0},
+            "estimated wind, no flare": {"flare_height_m": None, "speed_up_m": 0.0}}
 
 
 def energy_ratio(engine):
