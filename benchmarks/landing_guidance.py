@@ -26,6 +26,10 @@ VARIANTS = {"estimated wind, speed-up 20 m, flare 6 m": {}, "oracle wind, speed-
             "estimated wind, flare 4 m, no speed-up": {"flare_height_m": 4.0, "speed_up_m": 0.0},
             "estimated wind, no flare": {"flare_height_m": None, "speed_up_m": 0.0}}
 
+# (speed-up height, flare height) pairs of `--flare-sweep` (m; None: no flare)
+SPEED_UP_AND_FLARE = ((0.0, None), (0.0, 4.0), (15.0, 5.0), (18.0, 6.0), (20.0, 5.0), (20.0, 6.0), (20.0, 7.0),
+                      (25.0, 6.0), (25.0, 8.0), (30.0, 6.0))
+
 
 def energy_ratio(engine):
     """Per release: height over the height the zero-brake glide straight to the target needs in the
@@ -172,7 +176,7 @@ def main():
     parser.add_argument("--figure", help="also write the approach figure (plan view, height profile) here")
     parser.add_argument("--scatter", help="also write the touchdown scatter of the first variant here")
     parser.add_argument("--flare-sweep", action="store_true",
-                        help="instead: touchdown speeds and misses for flare heights and brakes (estimated wind)")
+                        help="instead: touchdown speeds and misses for speed-up and flare heights (estimated wind)")
     parser.add_argument("--glide-scatter", action="store_true",
                         help="instead: the spread of the ground distance per 30 m of height at fixed brakes")
     args = parser.parse_args()
@@ -191,14 +195,15 @@ def main():
         approach_figure(args.figure)
     if args.flare_sweep:
         print(f"{args.drops} drops per row, scenario seeds {args.base_seed}...")
-        print("| flare | condition | CEP50 (m) | CEP90 (m) | touchdown vz (m/s) | touchdown vh (m/s) |")
-        print("|---|---|---:|---:|---:|---:|")
+        print("| speed-up below | flare at | condition | CEP50 (m) | CEP90 (m) | touchdown vz (m/s) | "
+              "touchdown vh (m/s) |")
+        print("|---|---|---|---:|---:|---:|---:|")
         for condition in args.conditions:
-            for height, brake in ((None, 1.0), (2.0, 1.0), (4.0, 1.0), (6.0, 1.0), (8.0, 1.0), (4.0, 0.6), (6.0, 0.6)):
-                r, _ = drops(condition, {"flare_height_m": height, "flare_brake": brake}, args.drops, args.base_seed)
-                label = "none" if height is None else f"{height:g} m, brake {brake:g}"
+            for speed_up, height in SPEED_UP_AND_FLARE:
+                r, _ = drops(condition, {"speed_up_m": speed_up, "flare_height_m": height}, args.drops, args.base_seed)
+                labels = ("none" if speed_up == 0 else f"{speed_up:g} m", "none" if height is None else f"{height:g} m")
                 cells = f"{r['cep50']:.1f} | {r['cep90']:.1f} | {r['vz']:.2f} | {r['vh']:.2f}"
-                print(f"| {label} | {condition} | {cells} |", flush=True)
+                print(f"| {labels[0]} | {labels[1]} | {condition} | {cells} |", flush=True)
         return
     print(f"{args.drops} drops per row, scenario seeds {args.base_seed}...")
     print("| guidance | condition | CEP50 (m) | CEP90 (m) | CEP99 (m) | touchdown vz (m/s) | touchdown vh (m/s) | "
