@@ -99,8 +99,8 @@ class PrecisionLandingPolicy(EnginePolicy):
             # the travel along the course, less the turbulence margin (the gusts' expected glide loss)
             gusts = 1.0 - self.gust_penalty * self.estimator.gust_sigma[i] * self.predict_gust_scale
             c, s = math.cos(course), math.sin(course)
-            along = ((x[0] - target[0]) * c + (x[1] - target[1]) * s
-                     + gusts * ((land[:, 0] - x[0]) * c + (land[:, 1] - x[1]) * s))
+            here = (x[0] - target[0]) * c + (x[1] - target[1]) * s
+            along = here + gusts * ((land[:, 0] - x[0]) * c + (land[:, 1] - x[1]) * s)
             along = np.where(np.isnan(along), -np.inf, along)          # not reached: short
             brakes = self.predictor.brakes
             if along[0] <= 0.0:
@@ -111,7 +111,6 @@ class PrecisionLandingPolicy(EnginePolicy):
                 k = int(np.argmax(along < 0.0))                         # first candidate that is short
                 brake = float(brakes[k - 1] + (brakes[k] - brakes[k - 1]) * along[k - 1] / (along[k - 1] - along[k]))
             # too long even at the steepest brake: the fraction of its travel to keep (the S-turns' cos)
-            here = (x[0] - target[0]) * c + (x[1] - target[1]) * s
             self.planned_brake[i] = brake
             self.planned_progress[i] = min(max(-here / max(along[-1] - here, 1e-6), 0.0), 1.0)
         self.final_steps[i] += 1

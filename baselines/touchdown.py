@@ -15,6 +15,7 @@ import numpy as np
 from numba import njit
 
 from parafoil_env import dynamics as dyn
+from parafoil_env.envs.core import brake_toward
 from parafoil_env.envs.tasks.base import payload_height_and_velocity
 from parafoil_env.model import DT
 
@@ -44,8 +45,8 @@ def fly_to_ground(x0, b0, brakes, wind, speed_up_height, flare_height, flare_bra
                 out[c, 0], out[c, 1], out[c, 2] = x[0], x[1], step * DT
                 break
             target = flare_brake if height <= flare_height else 0.0 if height <= speed_up_height else brakes[c]
-            bs += min(max(target - bs, -rates[0] * DT), rates[0] * DT)
-            ba += min(max(-ba, -rates[1] * DT), rates[1] * DT)
+            bs = brake_toward(bs, target, rates[0])
+            ba = brake_toward(ba, 0.0, rates[1])
             for s in range(3):
                 u[s, 0], u[s, 1] = bs, ba
             dyn.rk4_one(x, u, wind, DT, p, knots, coef, levels, k, xs, nxt)

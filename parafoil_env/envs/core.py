@@ -64,6 +64,16 @@ def rotate_heading(x, psi):
     return y
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def brake_toward(b, cmd, rate):
+    """One DT frame of the actuator: brake b moved toward cmd by at most rate * DT (rate <= 0: no limit)."""
+    d = cmd - b
+    if rate > 0.0:
+        lim = rate * DT
+        d = min(max(d, -lim), lim)
+    return b + d
+
+
 @njit(cache=True, error_model="numpy")
 def advance(X, B, CMD, W, TS, NOISE, W20, rates, frames, P, knots, coef, levels, FC, WT, ACTIVE):
     """Hold the brake commands CMD (N, 2) for `frames` frames of DT seconds, in the rows
@@ -85,11 +95,7 @@ def advance(X, B, CMD, W, TS, NOISE, W20, rates, frames, P, knots, coef, levels,
         p = P[dyn.row(P, i)]
         for f in range(frames):
             for j in range(2):
-                d = CMD[i, j] - B[i, j]
-                if rates[j] > 0.0:
-                    lim = rates[j] * DT
-                    d = min(max(d, -lim), lim)
-                B[i, j] += d
+                B[i, j] = brake_toward(B[i, j], CMD[i, j], rates[j])
                 for s in range(3):
                     u[s, j] = B[i, j]
             airspeed = math.sqrt((X[i, 15] - W[i, 0]) ** 2 + (X[i, 16] - W[i, 1]) ** 2
