@@ -15,7 +15,9 @@ the pitch response to a brake change and the flare's travel are in the plan. Hei
 full pre-stall brake can burn is burnt by S-turns (course offsets of up to `s_turn_deg`,
 alternating every `s_turn_period_s`). The heading loop (NDI, `baselines.ndi`) flies ground
 courses, crab-corrected for the wind. At `flare_height_m` of payload height the brakes go to
-`flare_brake` (the flare), timed from the model (docs/GUIDANCE.md measures it).
+`flare_brake` (the flare); with `flare_timing="model"` that height is chosen in the speed-up by
+shooting too: the candidate flare height whose predicted touchdown is slowest (docs/GUIDANCE.md
+measures both).
 """
 
 from __future__ import annotations
@@ -37,14 +39,15 @@ class PrecisionLandingPolicy(EnginePolicy):
     """Energy management, glide-slope control on a final into the wind, and a flare.
 
     `wind`: "estimated" (from the sensors' wind triangle) or "oracle" (the environment's
-    steady wind: an upper reference). `flare_height_m=None` switches the flare off."""
+    steady wind: an upper reference). `flare_height_m=None` switches the flare off; otherwise it is
+    the flare height planned for, and the flare's with `flare_timing="fixed"`."""
 
     def __init__(self, env, variant="best", wind="estimated", final_leg_m=200.0, min_leg_m=120.0, loiter_radius_m=40.0,
                  plan_brake=0.5, turn_rate=0.26, turn_sink=5.7, margin_m=10.0, flare_height_m=6.0,
                  flare_brake=1.0, flare_lead_m=0.0, capture_m=25.0, loiter_rate=0.2, align_deg=30.0,
                  s_turn_deg=60.0, s_turn_period_s=12.0, turn_radius_m=33.0, efficiency_tau_s=8.0,
-                 gust_penalty=0.11, speed_up_m=20.0, predict_below_m=150.0, predict_period_s=1.0,
-                 predict_gust_scale=2.0):
+                 gust_penalty=0.11, speed_up_m=25.0, predict_below_m=150.0, predict_period_s=1.0,
+                 predict_gust_scale=2.0, flare_timing="model", flare_search_m=(2.0, 10.0, 0.25), flare_period_s=0.25):
         super().__init__(env, variant, wind)
         self.polar = glide_polar(self.engine.sim.model)
         self.final_leg_m, self.min_leg_m = final_leg_m, min_leg_m
@@ -74,6 +77,16 @@ class PrecisionLandingPolicy(EnginePolicy):
         self.planned_progress = np.ones(n)
         self.predict_gust_scale = predict_gust_scale
         self.final_steps = np.zeros(n, dtype=int)
+        if flare_timing not in ("model", "fixed"):
+            raise ValueError(f"flare_timing must be 'model' or 'fixed', got {flare_timing!r}")
+        if flare_timing == "model" and flare_height_m is not None and speed_up_m < flare_search_m[1]:
+            raise ValueError(f"a model-timed flare needs a speed-up ({speed_up_m} m) above the highest flare "
+                             f"height searched ({flare_search_m[1]} m)")
+        self.timed_flare = flare_timing == "model" and flare_height_m is not None
+        lo, hi, step = flare_search_m
+        self.flare_heights = np.arange(lo, hi + 0.5 * step, step)
+        self.flare_every = max(1, round(flare_period_s / self.engine.dt))
+        self.flare_at = np.full(n, -1.0 if flare_height_m is None else flare_height_m)
 
     def start_episode(self, i):
         self.phase[i] = HOMING
@@ -81,6 +94,18 @@ class PrecisionLandingPolicy(EnginePolicy):
         self.leg[i] = self.final_leg_m
         self.returning[i] = False
         self.planned_brake[i] = math.nan
+        self.flare_at[i] = -1.0 if self.flare_height_m is None else self.flare_height_m
+
+    def _time_flare(self, i, x, wind, height):
+        """In the speed-up, every `flare_period_s`: the flare height (of those searched, at most the
+        current height) whose predicted touchdown has the least vertical speed."""
+        if self.final_steps[i] % self.flare_every == 0:
+            heights = self.flare_heights[self.flare_heights < height]
+            if heights.size:
+                vz = self.predictor.flare_timing(x, self.engine.sim.B[i], wind, heights)[:, 3]
+                if np.isfinite(vz).any():
+                    self.flare_at[i] = float(heights[np.nanargmin(vz)])
+        self.final_steps[i] += 1
 
     def _predicted_brake(self, i, x, wind, target, course):
         """(brake, progress): the brake whose predicted touchdown (`TouchdownPredictor`, from the state
@@ -97,7 +122,7 @@ class PrecisionLandingPolicy(EnginePolicy):
             on_course[15:18] += wind
             land = self.predictor(on_course, self.engine.sim.B[i], wind)
             # the travel along the course, less the turbulence margin (the gusts' expected glide loss)
-            gusts = 1.0 - self.gust_penalty * self.estimator.gust_sigma[i] * self.predict_gust_scale
+            gusts = self._gust_margin(i)
             c, s = math.cos(course), math.sin(course)
             here = (x[0] - target[0]) * c + (x[1] - target[1]) * s
             along = here + gusts * ((land[:, 0] - x[0]) * c + (land[:, 1] - x[1]) * s)
@@ -115,6 +140,11 @@ class PrecisionLandingPolicy(EnginePolicy):
             self.planned_progress[i] = min(max(-here / max(along[-1] - here, 1e-6), 0.0), 1.0)
         self.final_steps[i] += 1
         return self.planned_brake[i], self.planned_progress[i]
+
+    def _gust_margin(self, i):
+        """The fraction of the predicted travel planned on: less `predict_gust_scale` times the glide
+        the gusts are expected to cost (the turbulence margin)."""
+        return 1.0 - self.gust_penalty * self.estimator.gust_sigma[i] * self.predict_gust_scale
 
     def _ratio_at(self, brake, tailwind):
         """The ground glide ratio the current row can expect: the polar's times its learnt efficiency."""
@@ -143,7 +173,7 @@ class PrecisionLandingPolicy(EnginePolicy):
         height = e.metric("payload_height_m")[i]
         self._learn_efficiency(i, x, wind)
         self._efficiency = min(self.efficiency[i], 1.0 - self.gust_penalty * self.estimator.gust_sigma[i])
-        if self.phase[i] != FINAL and self.phase[i] != FLARE:
+        if self.phase[i] == HOMING and not self.returning[i]:    # the EMP is fixed from the loiter on
             self.downwind[i] = downwind_direction(x, target, wind, calm_m_s=0.5)
         down = self.downwind[i]
         into = (-down[0], -down[1])
@@ -181,7 +211,7 @@ class PrecisionLandingPolicy(EnginePolicy):
                                                           * math.cos(self.s_turn))
         # the least height the final needs (zero brake, the turn onto the course)
         lowest = dist / max(self._ratio_at(0.0, tail), 0.3) + flare + self.margin_m + turn_cost
-        if self.flare_height_m is not None and height <= self.flare_height_m:
+        if self.flare_height_m is not None and height <= self.flare_at[i]:
             self.phase[i] = FLARE
         elif (self.phase[i] == HOMING and not self.returning[i] and height <= via_emp
               or self.phase[i] == LOITER and height - loop_loss <= glide + turn_cost and not too_high
@@ -207,7 +237,9 @@ class PrecisionLandingPolicy(EnginePolicy):
             # the last `speed_up_m` of height are flown at zero brake (speed for the flare to convert)
             speed_up = max(min(self.speed_up_m, height) - flare, 0.0)
             above = max(height - flare - speed_up - (0.0 if self.aligned[i] else turn_cost), 1.0)
-            ratio = max(dist - speed_up * self._ratio_at(0.0, tail), 0.0) / above / self.efficiency[i]
+            # the glide ratio to fly, the turbulence margin included (as the shooting's below)
+            ratio = (max(dist - speed_up * self._ratio_at(0.0, tail), 0.0) / above / self.efficiency[i]
+                     / self._gust_margin(i))
             turning = not self.aligned[i] and dist > self.capture_m or height <= self.speed_up_m
             if turning:
                 delta_s = 0.0                   # turning onto the course, or gathering speed for the flare
@@ -218,6 +250,8 @@ class PrecisionLandingPolicy(EnginePolicy):
             progress = min(1.0, ratio / steepest) if steepest > 0.0 else 1.0
             if not turning and height <= self.predict_below_m:
                 delta_s, progress = self._predicted_brake(i, x, wind, target, course)
+            elif self.timed_flare and height <= self.speed_up_m:
+                self._time_flare(i, x, wind, height)
             if progress < 1.0 and dist > self.capture_m:         # too high for the brake: S-turns
                 # flying at an offset theta from the course, progress is cos(theta) of the path
                 weave = min(math.acos(progress), self.s_turn)

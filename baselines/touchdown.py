@@ -21,13 +21,13 @@ from parafoil_env.model import DT
 
 
 @njit(cache=True, error_model="numpy")
-def fly_to_ground(x0, b0, brakes, wind, speed_up_height, flare_height, flare_brake, rates, p, knots, coef, levels,
+def fly_to_ground(x0, b0, brakes, wind, speed_up_height, flare_heights, flare_brake, rates, p, knots, coef, levels,
                   max_steps, out):
-    """For each candidate in `brakes` (K,): hold it (asymmetric brake to zero) from state x0 (18,) with
+    """For each candidate c: hold brakes[c] (asymmetric brake to zero) from state x0 (18,) with
     brakes b0 (2,) until the payload's height reaches zero, the brake released at `speed_up_height` and
-    switched to `flare_brake` at `flare_height`. out (K, 3) receives the touchdown's joint north, east
-    (m) and the time taken (s); NaN where the ground is not reached in `max_steps` steps or the state
-    diverges."""
+    switched to `flare_brake` at flare_heights[c]. out (K, 4) receives the touchdown's joint north,
+    east (m), the time taken (s) and the payload's vertical speed (m/s, down); NaN where the ground is
+    not reached in `max_steps` steps or the state diverges."""
     k = np.empty((4, 18))
     xs = np.empty(18)
     nxt = np.empty(18)
@@ -36,15 +36,15 @@ def fly_to_ground(x0, b0, brakes, wind, speed_up_height, flare_height, flare_bra
     for c in range(brakes.shape[0]):
         x[:] = x0
         bs, ba = b0[0], b0[1]
-        out[c, 0] = out[c, 1] = out[c, 2] = math.nan
+        out[c, 0] = out[c, 1] = out[c, 2] = out[c, 3] = math.nan
         for step in range(max_steps):
-            height, _ = payload_height_and_velocity(x, p)
+            height, v = payload_height_and_velocity(x, p)
             if not math.isfinite(height):
                 break
             if height <= 0.0:
-                out[c, 0], out[c, 1], out[c, 2] = x[0], x[1], step * DT
+                out[c, 0], out[c, 1], out[c, 2], out[c, 3] = x[0], x[1], step * DT, v[2]
                 break
-            target = flare_brake if height <= flare_height else 0.0 if height <= speed_up_height else brakes[c]
+            target = flare_brake if height <= flare_heights[c] else 0.0 if height <= speed_up_height else brakes[c]
             bs = brake_toward(bs, target, rates[0])
             ba = brake_toward(ba, 0.0, rates[1])
             for s in range(3):
@@ -54,9 +54,10 @@ def fly_to_ground(x0, b0, brakes, wind, speed_up_height, flare_height, flare_bra
 
 
 class TouchdownPredictor:
-    """Touchdown points of candidate brakes for a `ParafoilModel` (the guidance's own, nominal one)
-    and an actuator with `rates` (per second, as `Simulator.rates`); zero brake below `speed_up_m`
-    of payload height, `flare_brake` below `flare_height_m` (None: no flare)."""
+    """Touchdowns for a `ParafoilModel` (the guidance's own, nominal one) and an actuator with `rates`
+    (per second, as `Simulator.rates`): of candidate brakes, and of candidate flare heights; zero
+    brake below `speed_up_m` of payload height, `flare_brake` below `flare_height_m` (None: no
+    flare)."""
 
     def __init__(self, model, rates, brakes, flare_height_m, flare_brake, speed_up_m=0.0, horizon_s=120.0):
         self.model, self.rates = model, np.asarray(rates, dtype=float)
@@ -65,12 +66,21 @@ class TouchdownPredictor:
         self.flare_brake = float(flare_brake)
         self.speed_up_m = float(speed_up_m)
         self.max_steps = int(round(horizon_s / DT))
-        self._out = np.empty((self.brakes.size, 3))
+
+    def _fly(self, x, b, wind, brakes, flare_heights):
+        out = np.empty((brakes.size, 4))
+        fly_to_ground(np.asarray(x, dtype=float), np.asarray(b, dtype=float), brakes, np.asarray(wind, dtype=float),
+                      self.speed_up_m, flare_heights, self.flare_brake, self.rates, self.model.packed,
+                      *self.model.tables, self.max_steps, out)
+        return out
 
     def __call__(self, x, b, wind):
-        """(K, 3): touchdown north, east and time per candidate brake from state x with brakes b in
-        the steady wind (north, east, down) m/s."""
-        fly_to_ground(np.asarray(x, dtype=float), np.asarray(b, dtype=float), self.brakes,
-                      np.asarray(wind, dtype=float), self.speed_up_m, self.flare_height_m, self.flare_brake, self.rates,
-                      self.model.packed, *self.model.tables, self.max_steps, self._out)
-        return self._out.copy()
+        """(K, 4): touchdown north, east, time and vertical speed per candidate brake, from state x with
+        brakes b in the steady wind (north, east, down) m/s, the flare at `flare_height_m`."""
+        return self._fly(x, b, wind, self.brakes, np.full(self.brakes.size, self.flare_height_m))
+
+    def flare_timing(self, x, b, wind, flare_heights):
+        """(K, 4) as `__call__`, per candidate flare height (m of payload height), the brake released
+        (call it within the speed-up)."""
+        heights = np.asarray(flare_heights, dtype=float)
+        return self._fly(x, b, wind, np.zeros(heights.size), heights)

@@ -22,13 +22,17 @@ from baselines.glide_polar import glide_polar
 from baselines.landing import PrecisionLandingPolicy
 
 LANDING = "Parafoil9DOF-LandingZone-v0"
-VARIANTS = {"estimated wind, speed-up 20 m, flare 6 m": {}, "oracle wind, speed-up 20 m, flare 6 m": {"wind": "oracle"},
-            "estimated wind, flare 4 m, no speed-up": {"flare_height_m": 4.0, "speed_up_m": 0.0},
+VARIANTS = {"estimated wind, speed-up 25 m, model-timed flare": {},
+            "oracle wind, speed-up 25 m, model-timed flare": {"wind": "oracle"},
+            "estimated wind, speed-up 20 m, flare 6 m": {"speed_up_m": 20.0, "flare_timing": "fixed"},
+            "estimated wind, flare 4 m, no speed-up": {"flare_height_m": 4.0, "speed_up_m": 0.0,
+                                                       "flare_timing": "fixed"},
             "estimated wind, no flare": {"flare_height_m": None, "speed_up_m": 0.0}}
 
-# (speed-up height, flare height) pairs of `--flare-sweep` (m; None: no flare)
+# (speed-up height, flare height) pairs of `--flare-sweep` (m; None: no flare; "model": timed by shooting)
 SPEED_UP_AND_FLARE = ((0.0, None), (0.0, 4.0), (15.0, 5.0), (18.0, 6.0), (20.0, 5.0), (20.0, 6.0), (20.0, 7.0),
-                      (25.0, 6.0), (25.0, 8.0), (30.0, 6.0))
+                      (25.0, 6.0), (25.0, 8.0), (30.0, 6.0), (15.0, "model"), (20.0, "model"), (25.0, "model"),
+                      (30.0, "model"))
 
 
 def energy_ratio(engine):
@@ -66,7 +70,7 @@ def drops(condition, kwargs, n, base_seed):
                "marginal": int(np.sum(energy < 1.2)),
                "cep90_energetic": np.percentile(miss[energy >= 1.2], 90) if np.any(energy >= 1.2) else math.nan,
                "wind_error": float(np.concatenate(errors).mean())}
-    return summary, {"wind_speed": wind_speed, "miss": miss, "north": north, "east": east}
+    return summary, {"wind_speed": wind_speed, "miss": miss, "north": north, "east": east, "vz": vz, "energy": energy}
 
 
 def wind_bins(per_drop, edges=(0.0, 2.0, 4.0, 6.0, 8.0)):
@@ -200,8 +204,12 @@ def main():
         print("|---|---|---|---:|---:|---:|---:|")
         for condition in args.conditions:
             for speed_up, height in SPEED_UP_AND_FLARE:
-                r, _ = drops(condition, {"speed_up_m": speed_up, "flare_height_m": height}, args.drops, args.base_seed)
-                labels = ("none" if speed_up == 0 else f"{speed_up:g} m", "none" if height is None else f"{height:g} m")
+                timed = height == "model"
+                kwargs = {"speed_up_m": speed_up, "flare_height_m": 6.0 if timed else height,
+                          "flare_timing": "model" if timed else "fixed"}
+                r, _ = drops(condition, kwargs, args.drops, args.base_seed)
+                labels = ("none" if speed_up == 0 else f"{speed_up:g} m",
+                          "model-timed" if timed else "none" if height is None else f"{height:g} m")
                 cells = f"{r['cep50']:.1f} | {r['cep90']:.1f} | {r['vz']:.2f} | {r['vh']:.2f}"
                 print(f"| {labels[0]} | {labels[1]} | {condition} | {cells} |", flush=True)
         return

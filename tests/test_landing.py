@@ -80,3 +80,24 @@ def test_touchdown_predictor_lands_where_the_simulator_does():
         sim.advance(np.c_[np.where(height <= 4.0, 1.0, brakes), np.zeros(brakes.size)])
     assert np.array_equal(predicted[:, :2], landed)
     assert np.all(np.diff(np.hypot(*predicted[:, :2].T)) < 0.0)            # released at (0, 0)
+
+
+def test_model_timed_flare_predicts_the_simulators_touchdown_speed_and_halves_it():
+    """From a zero-brake glide in wind, each candidate flare height: the predictor's touchdown vertical
+    speed is the simulator's to the last digit; the best of them is below half the unflared one."""
+    heights = np.array([-1.0, 3.0, 4.0, 5.0, 6.0, 8.0])                  # -1: no flare
+    sim = Simulator(heights.size)
+    rng = np.random.default_rng(0)
+    for i in range(heights.size):
+        sim.reset_row(i, rng, height=20.0, heading=0.5, wind=(-2.0, 1.0, 0.0))
+    predictor = TouchdownPredictor(sim.model, sim.rates, [0.0], 6.0, 1.0, speed_up_m=25.0)
+    predicted = predictor.flare_timing(sim.X[0], sim.B[0], sim.W[0], heights)
+    vz, done = np.zeros(heights.size), np.zeros(heights.size, dtype=bool)
+    while not done.all():
+        hv = [payload_height_and_velocity(sim.X[i], sim.P[i]) for i in range(heights.size)]
+        height = np.array([h for h, _ in hv])
+        for i in np.flatnonzero((height <= 0.0) & ~done):
+            vz[i], done[i] = hv[i][1][2], True
+        sim.advance(np.c_[np.where(height <= heights, 1.0, 0.0), np.zeros(heights.size)])
+    assert np.array_equal(predicted[:, 3], vz)
+    assert vz[1:].min() < 0.5 * vz[0] and vz[-1] > vz[1:].min() + 1.0          # timing matters

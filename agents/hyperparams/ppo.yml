@@ -33,5 +33,6 @@ Parafoil9DOF-HeightLoss-v0:
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
-  n_timesteps: 2000000
+  # plateau from about 3M steps (an 8M-step run, docs/TRAINING.md); 2M had not converged
+  n_timesteps: 4000000
   gamma: 0.99
