@@ -143,8 +143,8 @@ class PrecisionLandingPolicy(EnginePolicy):
 
     def _gust_margin(self, i):
         """The fraction of the predicted travel planned on: less `predict_gust_scale` times the glide
-        the gusts are expected to cost (the turbulence margin)."""
-        return 1.0 - self.gust_penalty * self.estimator.gust_sigma[i] * self.predict_gust_scale
+        the gusts are expected to cost (the turbulence margin), at least half of it."""
+        return max(1.0 - self.gust_penalty * self.estimator.gust_sigma[i] * self.predict_gust_scale, 0.5)
 
     def _ratio_at(self, brake, tailwind):
         """The ground glide ratio the current row can expect: the polar's times its learnt efficiency."""

@@ -33,6 +33,6 @@ Parafoil9DOF-HeightLoss-v0:
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
-  # plateau from about 3M steps (an 8M-step run, docs/TRAINING.md); 2M had not converged
-  n_timesteps: 4000000
+  # seeds reach their plateau between about 3M and 6M steps (docs/TRAINING.md); 2M and 4M had not
+  n_timesteps: 8000000
   gamma: 0.99
