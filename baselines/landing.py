@@ -86,7 +86,7 @@ class PrecisionLandingPolicy(EnginePolicy):
         lo, hi, step = flare_search_m
         self.flare_heights = np.arange(lo, hi + 0.5 * step, step)
         self.flare_every = max(1, round(flare_period_s / self.engine.dt))
-        self.flare_at = np.full(n, -1.0 if flare_height_m is None else flare_height_m)
+        self.flare_at = np.full(n, self.predictor.flare_height_m)     # -1 without a flare
 
     def start_episode(self, i):
         self.phase[i] = HOMING
@@ -94,7 +94,7 @@ class PrecisionLandingPolicy(EnginePolicy):
         self.leg[i] = self.final_leg_m
         self.returning[i] = False
         self.planned_brake[i] = math.nan
-        self.flare_at[i] = -1.0 if self.flare_height_m is None else self.flare_height_m
+        self.flare_at[i] = self.predictor.flare_height_m
 
     def _time_flare(self, i, x, wind, height):
         """In the speed-up, every `flare_period_s`: the flare height (of those searched, at most the
@@ -107,12 +107,13 @@ class PrecisionLandingPolicy(EnginePolicy):
                     self.flare_at[i] = float(heights[np.nanargmin(vz)])
         self.final_steps[i] += 1
 
-    def _predicted_brake(self, i, x, wind, target, course):
+    def _predicted_brake(self, i, x, wind, target, course, gust_margin):
         """(brake, progress): the brake whose predicted touchdown (`TouchdownPredictor`, from the state
         turned onto the course's heading) lies on the target along the final course, interpolated
         between candidates; zero brake when all fall short; the steepest when all are long, with
-        the fraction of its travel along the course that reaches the target (1 when not long).
-        Re-planned every `predict_period_s`, held in between."""
+        the fraction of its travel along the course that reaches the target (1 when not long); the
+        predicted travel is scaled by `gust_margin` (`_gust_margin`). Re-planned every
+        `predict_period_s`, held in between."""
         if self.final_steps[i] % self.predict_every == 0 or math.isnan(self.planned_brake[i]):
             airspeed_h = float(np.interp(self.engine.sim.B[i, 0], self.polar.brakes, self.polar.airspeed_h))
             psi = heading_for_course(course, wind, airspeed_h)
@@ -122,10 +123,9 @@ class PrecisionLandingPolicy(EnginePolicy):
             on_course[15:18] += wind
             land = self.predictor(on_course, self.engine.sim.B[i], wind)
             # the travel along the course, less the turbulence margin (the gusts' expected glide loss)
-            gusts = self._gust_margin(i)
             c, s = math.cos(course), math.sin(course)
             here = (x[0] - target[0]) * c + (x[1] - target[1]) * s
-            along = here + gusts * ((land[:, 0] - x[0]) * c + (land[:, 1] - x[1]) * s)
+            along = here + gust_margin * ((land[:, 0] - x[0]) * c + (land[:, 1] - x[1]) * s)
             along = np.where(np.isnan(along), -np.inf, along)          # not reached: short
             brakes = self.predictor.brakes
             if along[0] <= 0.0:
@@ -141,10 +141,10 @@ class PrecisionLandingPolicy(EnginePolicy):
         self.final_steps[i] += 1
         return self.planned_brake[i], self.planned_progress[i]
 
-    def _gust_margin(self, i):
+    def _gust_margin(self, gust_sigma):
         """The fraction of the predicted travel planned on: less `predict_gust_scale` times the glide
         the gusts are expected to cost (the turbulence margin), at least half of it."""
-        return max(1.0 - self.gust_penalty * self.estimator.gust_sigma[i] * self.predict_gust_scale, 0.5)
+        return max(1.0 - self.gust_penalty * gust_sigma * self.predict_gust_scale, 0.5)
 
     def _ratio_at(self, brake, tailwind):
         """The ground glide ratio the current row can expect: the polar's times its learnt efficiency."""
@@ -172,7 +172,9 @@ class PrecisionLandingPolicy(EnginePolicy):
         x, wind, target = e.sim.X[i], self.wind(i), e.target(i)
         height = e.metric("payload_height_m")[i]
         self._learn_efficiency(i, x, wind)
-        self._efficiency = min(self.efficiency[i], 1.0 - self.gust_penalty * self.estimator.gust_sigma[i])
+        gust_sigma = self.estimator.gust_sigma(i)
+        self._efficiency = min(self.efficiency[i], 1.0 - self.gust_penalty * gust_sigma)
+        gust_margin = self._gust_margin(gust_sigma)
         if self.phase[i] == HOMING and not self.returning[i]:    # the EMP is fixed from the loiter on
             self.downwind[i] = downwind_direction(x, target, wind, calm_m_s=0.5)
         down = self.downwind[i]
@@ -239,7 +241,7 @@ class PrecisionLandingPolicy(EnginePolicy):
             above = max(height - flare - speed_up - (0.0 if self.aligned[i] else turn_cost), 1.0)
             # the glide ratio to fly, the turbulence margin included (as the shooting's below)
             ratio = (max(dist - speed_up * self._ratio_at(0.0, tail), 0.0) / above / self.efficiency[i]
-                     / self._gust_margin(i))
+                     / gust_margin)
             turning = not self.aligned[i] and dist > self.capture_m or height <= self.speed_up_m
             if turning:
                 delta_s = 0.0                   # turning onto the course, or gathering speed for the flare
@@ -249,7 +251,7 @@ class PrecisionLandingPolicy(EnginePolicy):
             course = self.final_course[i]
             progress = min(1.0, ratio / steepest) if steepest > 0.0 else 1.0
             if not turning and height <= self.predict_below_m:
-                delta_s, progress = self._predicted_brake(i, x, wind, target, course)
+                delta_s, progress = self._predicted_brake(i, x, wind, target, course, gust_margin)
             elif self.timed_flare and height <= self.speed_up_m:
                 self._time_flare(i, x, wind, height)
             if progress < 1.0 and dist > self.capture_m:         # too high for the brake: S-turns

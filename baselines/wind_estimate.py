@@ -13,6 +13,8 @@ into the steady wind the guidance plans with.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -23,7 +25,7 @@ def measure(engine):
 
 class WindEstimator:
     """First-order low-pass of the wind-triangle measurement, per row; restarted per episode.
-    `gust_sigma` (N,) is the RMS of the measurement about the estimate (horizontal), the same
+    `gust_sigma(i)` is row i's RMS of the measurement about the estimate (horizontal), the same
     low-pass applied to its square: how turbulent the air is."""
 
     def __init__(self, n, dt, tau_s=10.0):
@@ -32,9 +34,9 @@ class WindEstimator:
         self.gust_var = np.zeros(n)
         self.started = np.zeros(n, dtype=bool)
 
-    @property
-    def gust_sigma(self):
-        return np.sqrt(self.gust_var)
+    def gust_sigma(self, i):
+        """Row i's gust RMS (m/s)."""
+        return math.sqrt(self.gust_var[i])
 
     def restart(self, i):
         self.started[i] = False
