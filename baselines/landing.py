@@ -29,10 +29,12 @@ import numpy as np
 from baselines.glide_polar import glide_polar
 from baselines.policies import EnginePolicy, downwind_direction, heading_for_course, orbit_heading
 from baselines.touchdown import TouchdownPredictor
+from baselines.wind_estimate import measure
 from parafoil_env.envs.core import rotate_heading
 
 HOMING, LOITER, FINAL, FLARE = range(4)
 PHASES = ("homing", "loiter", "final", "flare")
+THROUGH_MAX = math.radians(179.0)     # the largest heading error handed to the loop (keeps its sign)
 
 
 class PrecisionLandingPolicy(EnginePolicy):
@@ -40,15 +42,19 @@ class PrecisionLandingPolicy(EnginePolicy):
 
     `wind`: "estimated" (from the sensors' wind triangle) or "oracle" (the environment's
     steady wind: an upper reference). `flare_height_m=None` switches the flare off; otherwise it is
-    the flare height planned for, and the flare's with `flare_timing="fixed"`."""
+    the flare height planned for, and the flare's with `flare_timing="fixed"`. `invert_local`: the
+    heading loop's inversion uses the local wind the air data measure (gusts included) instead of the
+    planning wind."""
 
     def __init__(self, env, variant="best", wind="estimated", final_leg_m=200.0, min_leg_m=120.0, loiter_radius_m=40.0,
                  plan_brake=0.5, turn_rate=0.26, turn_sink=5.7, margin_m=10.0, flare_height_m=6.0,
                  flare_brake=1.0, flare_lead_m=0.0, capture_m=25.0, loiter_rate=0.2, align_deg=30.0,
                  s_turn_deg=60.0, s_turn_period_s=12.0, turn_radius_m=33.0, efficiency_tau_s=8.0,
                  gust_penalty=0.11, speed_up_m=25.0, predict_below_m=150.0, predict_period_s=1.0,
-                 predict_gust_scale=2.0, flare_timing="model", flare_search_m=(2.0, 10.0, 0.25), flare_period_s=0.25):
+                 predict_gust_scale=2.0, flare_timing="model", flare_search_m=(2.0, 10.0, 0.25), flare_period_s=0.25,
+                 invert_local=True):
         super().__init__(env, variant, wind)
+        self.invert_local = invert_local
         self.polar = glide_polar(self.engine.sim.model)
         self.final_leg_m, self.min_leg_m = final_leg_m, min_leg_m
         self.loiter_radius_m, self.plan_brake = loiter_radius_m, plan_brake
@@ -264,5 +270,18 @@ class PrecisionLandingPolicy(EnginePolicy):
         else:
             delta_s, course = 0.0, math.atan2(emp[1] - x[1], emp[0] - x[0])
         airspeed_h = float(np.interp(min(delta_s, self.polar.brakes[-1]), self.polar.brakes, self.polar.airspeed_h))
+        psi_cmd = heading_for_course(course, wind, airspeed_h)
+        if phase == FINAL:
+            psi_cmd = self._through_course(x[8], psi_cmd, heading_for_course(self.final_course[i], wind, airspeed_h))
         ctl.delta_s = delta_s
-        return delta_s, ctl.command(x, psi_cmd=heading_for_course(course, wind, airspeed_h), wind=wind)
+        # the inversion flies the air the canopy is in: the air-data probe's local wind, gusts and all
+        return delta_s, ctl.command(x, psi_cmd=psi_cmd, wind=measure(e)[i] if self.invert_local else wind)
+
+    @staticmethod
+    def _through_course(psi, psi_cmd, psi_final):
+        """The heading command that turns the canopy toward `psi_cmd` the way that passes through the
+        final's heading `psi_final`, never round the back of it: an S-turn's reversal, or a canopy that
+        overshot its offset, turns back across the course, where the shortest way (the heading loop's
+        wrap) can flip to a full circle once the error passes 180 deg while the canopy still turns."""
+        turn = math.remainder(psi_cmd - psi_final, 2 * math.pi) - math.remainder(psi - psi_final, 2 * math.pi)
+        return psi + min(max(turn, -THROUGH_MAX), THROUGH_MAX)

@@ -7,11 +7,14 @@ import pytest
 import parafoil_env  # noqa: F401
 from baselines.glide_polar import glide_polar
 from baselines.landing import PrecisionLandingPolicy
+from baselines.ndi import NDIController
 from baselines.touchdown import TouchdownPredictor
 from baselines.wind_estimate import WindEstimator, measure
 from parafoil_env import ParafoilModel
+from parafoil_env.dynamics import wrap_angle
 from parafoil_env.envs.core import Simulator
 from parafoil_env.envs.tasks.base import payload_height_and_velocity
+from parafoil_env.model import DELTA_A_MAX
 
 LANDING = "Parafoil9DOF-LandingZone-v0"
 
@@ -101,3 +104,42 @@ def test_model_timed_flare_predicts_the_simulators_touchdown_speed_and_halves_it
         sim.advance(np.c_[np.where(height <= heights, 1.0, 0.0), np.zeros(heights.size)])
     assert np.array_equal(predicted[:, 3], vz)
     assert vz[1:].min() < 0.5 * vz[0] and vz[-1] > vz[1:].min() + 1.0          # timing matters
+
+
+def test_heading_loop_holds_heading_in_turbulence_when_it_inverts_the_local_wind():
+    # the planning wind (the low-passed estimate) misses the gusts' sideslip, and the inversion's yaw
+    # drift with it; the air data's local wind does not
+    n = 8
+    errors = {}
+    for local in (False, True):
+        env = gym.make_vec(LANDING, num_envs=n, wind_speed=(0.0, 5.0), turbulence_w20=7.7, frame_skip=5)
+        env.reset(seed=7)
+        engine = env.unwrapped.engine
+        estimator = WindEstimator(n, engine.dt)
+        controllers = [NDIController(engine.sim.model, "best", dt=engine.dt) for _ in range(n)]
+        psi_cmd = engine.sim.X[:, 8] + np.radians(90.0)
+        late = []
+        for step in range(300):                                                   # 30 s
+            estimator.update(measure(engine))
+            action = np.zeros((n, 2), dtype=np.float32)
+            for i, ctl in enumerate(controllers):
+                ctl.delta_a = engine.sim.B[i, 1]
+                wind = measure(engine)[i] if local else estimator.estimate[i]
+                action[i] = (-1.0, ctl.command(engine.sim.X[i], psi_cmd=psi_cmd[i], wind=wind) / DELTA_A_MAX)
+            env.step(action)
+            if step >= 100:
+                late.append(np.abs(wrap_angle(psi_cmd - engine.sim.X[:, 8])))
+        errors[local] = np.degrees(np.mean(late))
+    assert errors[True] < 1.0 and errors[False] > 3.0 * errors[True]
+
+
+def test_final_turns_back_through_its_course_not_round_the_back():
+    turn = PrecisionLandingPolicy._through_course
+    rad = np.radians
+    # an S-turn reversal from 100 deg left of the final heading to 100 deg right: through the course,
+    # where the shortest way (200 deg -> -160 deg) would go round the back
+    assert turn(rad(-100.0), rad(100.0), 0.0) - rad(-100.0) == pytest.approx(rad(179.0))
+    assert wrap_angle(rad(100.0) - rad(-100.0)) < 0.0
+    # small errors are the heading loop's own
+    assert turn(rad(30.0), rad(50.0), rad(40.0)) == pytest.approx(rad(50.0))
+    assert turn(rad(175.0), rad(-170.0), rad(180.0)) - rad(175.0) == pytest.approx(rad(15.0))
