@@ -145,6 +145,37 @@ def approach_figure(path, seeds=(100_003, 100_007, 100_012), base_seed=100_000):
     plt.close(fig)
 
 
+class ForcedFlare(PrecisionLandingPolicy):
+    """The default guidance with each row's flare height given (`flare_at`, m; -1: no flare) instead of
+    searched: the same drop flown once per height meets the same gusts' noise up to the flare."""
+
+    def __init__(self, env, flare_at):
+        super().__init__(env)
+        self.forced = np.asarray(flare_at, dtype=float)
+
+    def _time_flare(self, i, x, wind, height):
+        self.flare_at[i] = self.forced[i]
+
+
+def flare_hindsight(condition, n, base_seed, heights):
+    """(n, K) touchdown vertical speeds of n drops, each flown with each of the K flare heights (m; -1:
+    the speed-up without a flare): the best height per drop, known only in hindsight, bounds what any
+    timing of this flare can do in the drop's gusts."""
+    heights = np.asarray(heights, dtype=float)
+    env = gym.make_vec(LANDING, num_envs=n * heights.size, autoreset_mode="SAME_STEP", frame_skip=5,
+                       **CONDITIONS[condition])
+    policy = ForcedFlare(env, np.tile(heights, n))
+    obs, _ = env.reset(seed=[base_seed + d for d in range(n) for _ in heights])
+    vz, done = np.zeros(n * heights.size), np.zeros(n * heights.size, dtype=bool)
+    while not done.all():
+        action, _ = policy.predict(obs)
+        obs, _, term, trunc, info = env.step(action)
+        for i in np.flatnonzero((term | trunc) & ~done):
+            vz[i], done[i] = info["final_info"]["vertical_speed_m_s"][i], True
+    env.close()
+    return vz.reshape(n, heights.size)
+
+
 def glide_scatter(condition, brake, n, base_seed, drop_m=30.0):
     """What turbulence does to a steady glide: n canopies hold `brake` (no asymmetric brake) from the
     release; per `drop_m` of height lost, the ground distance made good through the steady air mass
@@ -183,7 +214,22 @@ def main():
                         help="instead: touchdown speeds and misses for speed-up and flare heights (estimated wind)")
     parser.add_argument("--glide-scatter", action="store_true",
                         help="instead: the spread of the ground distance per 30 m of height at fixed brakes")
+    parser.add_argument("--flare-hindsight", action="store_true",
+                        help="instead: each drop flown once per flare height of 2-10 m (and without a flare), "
+                             "against the model-timed flare on the same drops")
     args = parser.parse_args()
+    if args.flare_hindsight:
+        heights = np.append(np.arange(2.0, 10.25, 0.5), -1.0)
+        print(f"{args.drops} drops, scenario seeds {args.base_seed}..., speed-up 25 m, flare brake 1")
+        print("| condition | flare | touchdown vz (m/s) |\n|---|---|---:|")
+        for condition in args.conditions:
+            vz = flare_hindsight(condition, args.drops, args.base_seed, heights)
+            for k, h in enumerate(heights):
+                print(f"| {condition} | {'none' if h < 0 else f'{h:g} m'} | {vz[:, k].mean():.2f} |")
+            timed, _ = drops(condition, {}, args.drops, args.base_seed)
+            print(f"| {condition} | best height per drop, in hindsight | {vz[:, :-1].min(axis=1).mean():.2f} |")
+            print(f"| {condition} | model-timed (the guidance) | {timed['vz']:.2f} |", flush=True)
+        return
     if args.glide_scatter:
         print(f"{args.drops} canopies per row, fixed brake, windows of 30 m of height from 10 s after the release")
         print("| condition | brake | windows | distance per 30 m: mean (m) | std (m) | 5-95 % range (m) |")
