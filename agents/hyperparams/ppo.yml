@@ -33,6 +33,6 @@ Parafoil9DOF-HeightLoss-v0:
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
-  # an 8M-step run (seed 0) plateaus from about 3M steps; at 4M two of five seeds still rise (docs/TRAINING.md)
-  n_timesteps: 4000000
+  # at 4M steps two of five seeds still rose; 8M for every seed (docs/TRAINING.md)
+  n_timesteps: 8000000
   gamma: 0.99
