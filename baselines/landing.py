@@ -29,7 +29,6 @@ import numpy as np
 from baselines.glide_polar import glide_polar
 from baselines.policies import EnginePolicy, downwind_direction, heading_for_course, orbit_heading
 from baselines.touchdown import TouchdownPredictor
-from baselines.wind_estimate import measure
 from parafoil_env.envs.core import rotate_heading
 
 HOMING, LOITER, FINAL, FLARE = range(4)
@@ -42,19 +41,15 @@ class PrecisionLandingPolicy(EnginePolicy):
 
     `wind`: "estimated" (from the sensors' wind triangle) or "oracle" (the environment's
     steady wind: an upper reference). `flare_height_m=None` switches the flare off; otherwise it is
-    the flare height planned for, and the flare's with `flare_timing="fixed"`. `invert_local`: the
-    heading loop's inversion uses the local wind the air data measure (gusts included) instead of the
-    planning wind."""
+    the flare height planned for, and the flare's with `flare_timing="fixed"`."""
 
     def __init__(self, env, variant="best", wind="estimated", final_leg_m=200.0, min_leg_m=120.0, loiter_radius_m=40.0,
                  plan_brake=0.5, turn_rate=0.26, turn_sink=5.7, margin_m=10.0, flare_height_m=6.0,
                  flare_brake=1.0, flare_lead_m=0.0, capture_m=25.0, loiter_rate=0.2, align_deg=30.0,
                  s_turn_deg=60.0, s_turn_period_s=12.0, turn_radius_m=33.0, efficiency_tau_s=8.0,
                  gust_penalty=0.11, speed_up_m=25.0, predict_below_m=150.0, predict_period_s=1.0,
-                 predict_gust_scale=2.0, flare_timing="model", flare_search_m=(2.0, 10.0, 0.25), flare_period_s=0.25,
-                 invert_local=True):
+                 predict_gust_scale=2.0, flare_timing="model", flare_search_m=(2.0, 10.0, 0.25), flare_period_s=0.25):
         super().__init__(env, variant, wind)
-        self.invert_local = invert_local
         self.polar = glide_polar(self.engine.sim.model)
         self.final_leg_m, self.min_leg_m = final_leg_m, min_leg_m
         self.loiter_radius_m, self.plan_brake = loiter_radius_m, plan_brake
@@ -274,8 +269,7 @@ class PrecisionLandingPolicy(EnginePolicy):
         if phase == FINAL:
             psi_cmd = self._through_course(x[8], psi_cmd, heading_for_course(self.final_course[i], wind, airspeed_h))
         ctl.delta_s = delta_s
-        # the inversion flies the air the canopy is in: the air-data probe's local wind, gusts and all
-        return delta_s, ctl.command(x, psi_cmd=psi_cmd, wind=measure(e)[i] if self.invert_local else wind)
+        return delta_s, ctl.command(x, psi_cmd=psi_cmd, wind=self.inversion_wind(i))
 
     @staticmethod
     def _through_course(psi, psi_cmd, psi_final):

@@ -66,6 +66,12 @@ class EnginePolicy:
         """The wind row i plans with (NED, m/s)."""
         return self.engine.sim.W[i] if self.wind_source == "oracle" else self.estimator.estimate[i]
 
+    def inversion_wind(self, i):
+        """The wind row i's NDI inversion flies in: with the sensors, the local air motion the air data
+        measure, gusts included (the low-passed estimate leaves the gusts' sideslip out of the yaw
+        drift: docs/GUIDANCE.md); the oracle's steady wind otherwise."""
+        return measure(self.engine)[i] if self.wind_source == "estimated" else self.engine.sim.W[i]
+
     def start_episode(self, i):
         """Reset per-episode guidance state of row i (default: none)."""
 
@@ -81,7 +87,7 @@ class NDIHeadingPolicy(EnginePolicy):
 
     def controls(self, i, ctl):
         e = self.engine
-        return 0.0, ctl.command(e.sim.X[i], psi_cmd=e.task_var("command_rad")[i], wind=self.wind(i))
+        return 0.0, ctl.command(e.sim.X[i], psi_cmd=e.task_var("command_rad")[i], wind=self.inversion_wind(i))
 
 
 def orbit_heading(x, centre, radius, gain):
@@ -136,7 +142,7 @@ class OrbitPolicy(EnginePolicy):
         x, wind, centre = self.engine.sim.X[i], self.wind(i), self.engine.target(i)
         if self.wind_source == "oracle":
             psi = orbit_heading(x, centre, self.radius_m, self.gain)
-            return self.delta_s, ctl.command(x, psi_cmd=psi, wind=wind)
+            return self.delta_s, ctl.command(x, psi_cmd=psi, wind=self.inversion_wind(i))
         if math.hypot(wind[0], wind[1]) + self.penetration_margin <= self.polar.full_brake_airspeed_h:
             course = orbit_heading(x, centre, self.radius_m, self.gain)
             brake, airspeed_h = self.delta_s, self.polar.full_brake_airspeed_h
@@ -148,7 +154,7 @@ class OrbitPolicy(EnginePolicy):
             brake, _ = self.polar.brake_for_penetration(math.hypot(air_n, air_e))
             psi = math.atan2(air_e, air_n)
         ctl.delta_s = brake
-        return brake, ctl.command(x, psi_cmd=psi, wind=wind)
+        return brake, ctl.command(x, psi_cmd=psi, wind=self.inversion_wind(i))
 
 
 class LandingPolicy(EnginePolicy):
@@ -212,4 +218,4 @@ class LandingPolicy(EnginePolicy):
         payload_height = self.engine.metric("payload_height_m")[i]
         delta_s = 1.0 if payload_height <= self.flare_height_m else 0.0
         ctl.delta_s = delta_s
-        return delta_s, ctl.command(x, psi_cmd=psi, wind=wind)
+        return delta_s, ctl.command(x, psi_cmd=psi, wind=self.inversion_wind(i))
