@@ -46,5 +46,5 @@ hyperparameters:
   residual_scale: 0.3
   train_on: benchmark
 n_envs: 64
-seed: 0
+seed: 3
 timesteps: 500000
