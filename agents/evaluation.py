@@ -59,16 +59,16 @@ CHUNK = 64                # rows per network evaluation (SB3Controller.predict)
 
 
 class SB3Controller:
-    """A trained SB3 model with its observation normalisation."""
+    """A trained SB3 (or SBX) model with its observation normalisation."""
 
     def __init__(self, algo, model_path, vecnormalize_path=None):
         import torch
 
-        from agents.training import algorithms
+        from agents.training import algorithms, backend_of
 
         torch.set_num_threads(1)        # results to the last digit need a fixed thread count (training uses 1)
 
-        self.model = algorithms()[algo].load(model_path, device="cpu")
+        self.model = algorithms(backend_of(model_path))[algo].load(model_path, device="cpu")
         self.norm = None
         if vecnormalize_path is not None:
             with open(vecnormalize_path, "rb") as fh:

@@ -10,11 +10,14 @@ replay buffer, and the environments' state for an exact resume),
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import pickle
 import random
 import re
 import sys
 import time
+import zipfile
 from importlib import resources
 from pathlib import Path
 
@@ -25,16 +28,35 @@ RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_
             "residual_scale")
 # "<algo>_residual": the algorithm as a residual on the task's reference controller (agents/hybrid.py)
 ALGOS = ("ppo", "sac", "ppo_residual")
+# "sb3": Stable-Baselines3 with torch (the default and the reference); "sbx": SBX, its JAX port by the
+# same authors (same API, `pip install -e ".[sbx]"`; SAC about 2x the env-steps/s, docs/TRAINING.md)
+BACKENDS = ("sb3", "sbx")
 EVAL_SEED_OFFSET = 10_000
 CHECKPOINT = re.compile(r"rl_model_(\d+)_steps\.zip$")
 
 
-def algorithms():
-    """{name in ALGOS: its Stable-Baselines3 class}."""
-    from stable_baselines3 import PPO, SAC
-
+def algorithms(backend="sb3"):
+    """{name in ALGOS: its class} in one of BACKENDS."""
+    if backend == "sb3":
+        from stable_baselines3 import PPO, SAC
+    elif backend == "sbx":
+        # one XLA thread per process, as torch's (threads spinning against each other on 2 cores)
+        os.environ.setdefault("XLA_FLAGS", "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1")
+        try:
+            from sbx import PPO, SAC
+        except ImportError as err:
+            raise ValueError('backend "sbx" needs SBX: pip install -e ".[sbx]"') from err
+    else:
+        raise ValueError(f"unknown backend {backend!r}; choose from {BACKENDS}")
     classes = {"ppo": PPO, "sac": SAC}
     return {name: classes[name.removesuffix("_residual")] for name in ALGOS}
+
+
+def backend_of(model_path):
+    """The backend a saved model .zip was trained with (its policy class's package)."""
+    with zipfile.ZipFile(model_path) as archive:
+        module = json.loads(archive.read("data"))["policy_class"]["__module__"]
+    return "sbx" if module.split(".")[0] == "sbx" else "sb3"
 
 
 def run_name(algo, env_id, seed):
@@ -117,11 +139,19 @@ def save_checkpoint(model, directory):
     state = {"raw_env": venv.venv.venv, "monitor": _monitor_state(venv.venv), "last_obs": model._last_obs,
              "last_original_obs": getattr(model, "_last_original_obs", None),
              "last_episode_starts": model._last_episode_starts, "torch_rng": torch.get_rng_state(),
-             "python_rng": random.getstate(),
+             "python_rng": random.getstate(), "jax_keys": _jax_keys(model),
              "numpy_rng": np.random.get_state()}  # noqa: NPY002  (SB3 seeds the legacy global RNG)
     with open(paths["state"], "wb") as fh:
         pickle.dump(state, fh)
     return paths["model"]
+
+
+def _jax_keys(model):
+    """SBX's random keys (the algorithm's and its policy's exploration keys; none for SB3): a loaded
+    model starts from its seed's key, so an exact resume puts them back."""
+    owners = {"model": model, "policy": model.policy}
+    return {(owner, name): getattr(obj, name) for owner, obj in owners.items() for name in ("key", "noise_key")
+            if type(getattr(obj, name, None)).__module__.startswith("jax")}
 
 
 def _monitor_state(monitor):
@@ -181,12 +211,13 @@ def _save_best_normalization(path):
 
 def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs=None, hyperparams=None,
           output=None, resume=None, device="cpu", progress_bar=True, verbose=0, checkpoint_freq=None,
-          overrides=None, env_kwargs=None, threads=1, on_evaluation=None):
+          overrides=None, env_kwargs=None, threads=1, on_evaluation=None, backend="sb3"):
     """Train and return the run directory. Ctrl-C saves a checkpoint and stops cleanly.
 
-    `overrides` replace entries of the hyperparameter file (any key, `eval_freq` included),
-    `env_kwargs` are merged into its `env_kwargs`; `threads` is torch's thread count (one per
-    core the run may use); `on_evaluation(timesteps, mean_reward)` is called after each
+    `backend` is one of BACKENDS (a resumed run keeps its checkpoint's); `overrides` replace
+    entries of the hyperparameter file (any key, `eval_freq` included), `env_kwargs` are merged
+    into its `env_kwargs`; `threads` is torch's thread count (one per core the run may use; SBX
+    runs on one XLA thread); `on_evaluation(timesteps, mean_reward)` is called after each
     evaluation (the sweeps report to Ray Tune through it)."""
     import torch
     from stable_baselines3.common.callbacks import CallbackList, EvalCallback
@@ -195,7 +226,9 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     from stable_baselines3.common.vec_env import VecNormalize
 
     torch.set_num_threads(int(threads))
-    algos = algorithms()
+    if resume:
+        backend = backend_of(resume)
+    algos = algorithms(backend)
     if algo not in algos:
         raise ValueError(f"unknown algorithm {algo!r}; choose from {sorted(algos)}")
     entry = {**load_hyperparams(algo, env_id, hyperparams), **(overrides or {})}
@@ -213,8 +246,8 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     policy = algo_kwargs.pop("policy", "MlpPolicy")
     run = Path(output or f"runs/{run_name(algo, env_id, seed)}")
     run.mkdir(parents=True, exist_ok=True)
-    (run / "config.yml").write_text(yaml.safe_dump({"algo": algo, "env_id": env_id, "seed": seed, "n_envs": n_envs,
-                                                    "timesteps": total, "hyperparameters": entry}))
+    (run / "config.yml").write_text(yaml.safe_dump({"algo": algo, "backend": backend, "env_id": env_id, "seed": seed,
+                                                    "n_envs": n_envs, "timesteps": total, "hyperparameters": entry}))
     set_random_seed(seed)
     venv = make_venv(env_id, n_envs, env_kwargs, seed, residual_scale=residual)
     eval_venv = make_venv(env_id, min(n_eval, 8), env_kwargs, seed + EVAL_SEED_OFFSET,
@@ -277,6 +310,8 @@ def _restore_state(model, venv, path):
         model._last_original_obs = state["last_original_obs"]
     model._last_episode_starts = state["last_episode_starts"]
     torch.set_rng_state(state["torch_rng"])
+    for (owner, name), key in state.get("jax_keys", {}).items():
+        setattr(model if owner == "model" else model.policy, name, key)
     np.random.set_state(state["numpy_rng"])  # noqa: NPY002
     random.setstate(state["python_rng"])
 
@@ -292,12 +327,15 @@ def main(argv=None):
     parser.add_argument("--output", help="run directory (default runs/<algo>_<task>_seed<seed>)")
     parser.add_argument("--resume", help="checkpoint .zip to continue from")
     parser.add_argument("--device", default="cpu")
+    parser.add_argument("--backend", choices=BACKENDS, default="sb3",
+                        help="sb3: Stable-Baselines3 with torch (default); sbx: its JAX port")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--verbose", type=int, default=0)
     args = parser.parse_args(argv)
     try:
         run = train(args.algo, args.env, args.timesteps, args.seed, args.n_envs, args.hyperparams, args.output,
-                    args.resume, args.device, progress_bar=not args.no_progress, verbose=args.verbose)
+                    args.resume, args.device, progress_bar=not args.no_progress, verbose=args.verbose,
+                    backend=args.backend)
     except (ValueError, FileNotFoundError) as err:
         parser.error(str(err))
     print(f"run directory: {run}")

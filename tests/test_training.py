@@ -144,3 +144,25 @@ def test_an_agents_episode_does_not_depend_on_the_batch_it_is_evaluated_in(tmp_p
     few = evaluate("Parafoil9DOF-LandingZone-v0", lambda env: agent, "strong", 3, 100_000)
     assert many[:3] == few and evaluate("Parafoil9DOF-LandingZone-v0", lambda env: agent, "strong", 70, 100_000) \
         == many
+
+
+def test_sbx_backend_trains_resumes_exactly_and_evaluates_like_the_model(tmp_path):
+    from agents.evaluation import SB3Controller
+    from agents.training import backend_of
+
+    short = {"n_envs": 2, "overrides": {"learning_starts": 100}, "progress_bar": False, "backend": "sbx"}
+    full = train("sac", timesteps=800, seed=3, output=tmp_path / "full", checkpoint_freq=400, **short)
+    part = train("sac", timesteps=800, seed=3, output=tmp_path / "part", checkpoint_freq=400, **short)
+    resumed = train("sac", timesteps=800, seed=3, output=tmp_path / "part",
+                    resume=part / "checkpoints" / "rl_model_400_steps.zip", checkpoint_freq=10**6, **short)
+    assert backend_of(full / "final_model.zip") == "sbx" and "backend: sbx" in (full / "config.yml").read_text()
+    a = SB3Controller("sac", full / "final_model.zip", full / "vecnormalize.pkl")
+    b = SB3Controller("sac", resumed / "final_model.zip", resumed / "vecnormalize.pkl")
+    checkpoint = SB3Controller("sac", part / "checkpoints" / "rl_model_400_steps.zip")
+    obs = np.random.default_rng(0).normal(size=(5, a.model.observation_space.shape[0])).astype(np.float32)
+    np.testing.assert_array_equal(a.predict(obs)[0], b.predict(obs)[0])       # resumed = uninterrupted
+    assert not np.allclose(a.model.predict(obs, deterministic=True)[0],       # and it trained after 400 steps
+                           checkpoint.model.predict(obs, deterministic=True)[0])
+    np.testing.assert_array_equal(a.predict(obs)[0], a.model.predict(a.norm.normalize_obs(obs), deterministic=True)[0])
+    with pytest.raises(ValueError, match="backend"):
+        train("sac", timesteps=10, progress_bar=False, backend="jax")
