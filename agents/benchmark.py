@@ -150,8 +150,9 @@ def table_row(name, rows, task):
 
 
 def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_skip=FRAME_SKIP, base_seed=BASE_SEED,
-              baselines_only=False):
-    """Per-episode rows of every controller on the same scenarios (seeds base_seed, base_seed + 1, ...)."""
+              baselines_only=False, algos=ALGOS):
+    """Per-episode rows of every controller (the analytic ones and the `algos`) on the same scenarios
+    (seeds base_seed, base_seed + 1, ...)."""
     results = {}
     for env_id in env_ids:
         task = task_for(env_id).name
@@ -163,7 +164,7 @@ def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_sk
             ref = score(entry["controllers"][reference_name(env_id)], PRIMARY[task], task)
             iqm, lo, hi = iqm_ci([ref])
             entry["reference"] = {"name": reference_name(env_id), "iqm": iqm, "ci95": [lo, hi]}
-            for algo in () if baselines_only else ALGOS:
+            for algo in () if baselines_only else algos:
                 per_seed, wins = [], []
                 for label, model, norm in find_models(runs, algo, env_id, seeds, pretrained):
                     rows = evaluate(env_id, controller_for(algo, env_id, model, norm), condition, n_episodes,
@@ -347,7 +348,7 @@ def validation_scores(env_id, models, algo, n_episodes, frame_skip=FRAME_SKIP):
             for label, model, norm in models}
 
 
-def export_pretrained(env_ids, runs, seeds, n_episodes):
+def export_pretrained(env_ids, runs, seeds, n_episodes, algos=ALGOS):
     """Copy the training seed with the best validation score (primary score, mean over the
     conditions, scenarios VALIDATION_SEED... disjoint from the test scenarios) per task and
     algorithm to agents/pretrained/, with its config (<name>.yml) and why (<name>.txt)."""
@@ -356,7 +357,7 @@ def export_pretrained(env_ids, runs, seeds, n_episodes):
     dest = Path(__file__).parent / "pretrained"
     dest.mkdir(exist_ok=True)
     for env_id in env_ids:
-        for algo in ALGOS:
+        for algo in algos:
             models = find_models(runs, algo, env_id, seeds, False)
             if not models:
                 continue
@@ -387,6 +388,7 @@ def main(argv=None):
     parser.add_argument("--base-seed", type=int, default=BASE_SEED,
                         help=f"first scenario seed (default {BASE_SEED}; another value gives unseen scenarios)")
     parser.add_argument("--baselines-only", action="store_true", help="only the analytic controllers (no RL)")
+    parser.add_argument("--algos", nargs="+", default=list(ALGOS), choices=ALGOS, help="learned controllers")
     args = parser.parse_args(argv)
     import matplotlib
 
@@ -404,7 +406,7 @@ def main(argv=None):
                 train(algo, env_id, steps, 0, None, None, f"{args.runs}/{run_name(algo, env_id, 0)}",
                       progress_bar=False, checkpoint_freq=10**9)
     results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained,
-                        base_seed=args.base_seed, baselines_only=args.baselines_only)
+                        base_seed=args.base_seed, baselines_only=args.baselines_only, algos=args.algos)
     (args.out / "benchmark.json").write_text(json.dumps(results, indent=1, default=float))
     table = markdown(results, args.episodes, args.base_seed)
     times = "" if args.pretrained or args.baselines_only else \
@@ -418,7 +420,7 @@ def main(argv=None):
     trajectory_figure(args.env, args.runs, args.seeds, args.pretrained, args.out / "benchmark_trajectories.png",
                       base_seed=args.base_seed, baselines_only=args.baselines_only)
     if args.export_pretrained and not args.quick:
-        export_pretrained(args.env, args.runs, args.seeds, args.episodes)
+        export_pretrained(args.env, args.runs, args.seeds, args.episodes, args.algos)
     print(table)
     if not args.baselines_only:
         print(headline(results))
