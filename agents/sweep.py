@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from agents.training import ALGOS, latest_checkpoint, load_hyperparams, run_name, train
+from agents.training import ALGOS, BACKENDS, latest_checkpoint, load_hyperparams, run_name, train
 
 EXPERIMENT = "tune"
 MAX_FAILURES = 3
@@ -64,7 +64,7 @@ def run_trial(config):
         train(algo, env_id, timesteps, seed, hyperparams=config.get("hyperparams"), output=run,
               resume=latest_checkpoint(run), progress_bar=False, overrides=overrides,
               env_kwargs=config.get("env_kwargs"), threads=int(config["cpus"]), on_evaluation=report,
-              checkpoint_freq=config.get("checkpoint_freq"))
+              checkpoint_freq=config.get("checkpoint_freq"), backend=config.get("backend", "sb3"))
     tune.report({**final_evaluation(run), "trial_wall_s": time.time() - started, "run_dir": str(run)})
 
 
@@ -107,7 +107,7 @@ def make_tuner(args, out):
         return tune.Tuner.restore(str(out.resolve() / EXPERIMENT), trainable, resume_errored=True)
     common = {"out": storage, "timesteps": args.timesteps, "cpus": args.cpus_per_trial,
               "env_kwargs": json.loads(args.env_kwargs) if args.env_kwargs else None,
-              "hyperparams": args.hyperparams, "checkpoint_freq": args.checkpoint_freq}
+              "hyperparams": args.hyperparams, "checkpoint_freq": args.checkpoint_freq, "backend": args.backend}
     run_config = tune.RunConfig(name=EXPERIMENT, storage_path=storage, verbose=0,
                                 failure_config=tune.FailureConfig(max_failures=MAX_FAILURES))
     if args.optimize:
@@ -173,6 +173,7 @@ def parse(argv=None):
     parser.add_argument("--resume", action="store_true", help="continue the sweep in --out; finished trials stay")
     parser.add_argument("--cpus-per-trial", type=int, default=1, help="CPUs per trial, also its torch threads")
     parser.add_argument("--checkpoint-freq", type=int, help="steps between a trial's checkpoints")
+    parser.add_argument("--backend", choices=BACKENDS, default="sb3", help="sb3 (torch) or sbx (JAX), as train.py's")
     parser.add_argument("--optimize", action="store_true", help="hyperparameter search instead of the matrix")
     parser.add_argument("--algo", default="ppo", choices=ALGOS, help="--optimize: the algorithm")
     parser.add_argument("--env", default=ids[0], choices=ids, help="--optimize: the environment")
