@@ -1,11 +1,12 @@
 # SAC hyperparameters per environment (rl-zoo3 style). Keys other than n_timesteps, n_envs,
-# env_kwargs, train_on, normalize, eval_freq and n_eval_episodes go to stable_baselines3.SAC.
-# 16 envs, 2 gradient steps per vector step (one per 8 transitions), 128 x 128, learning rate 1e-3:
-# 1.2k env-steps/s on one core (benchmarks/training_speed.py; one gradient step per transition:
-# about 60/s). Tried (heading, seed 0, docs/TRAINING.md): 256 x 256 at 3e-4 with tau 0.005, and
-# 8 envs (one gradient step per 4 transitions).
+# env_kwargs, train_on, normalize, eval_freq and n_eval_episodes go to stable_baselines3.SAC (or sbx.SAC).
+# 16 envs, 4 gradient steps per vector step (one per 4 transitions), 3-step returns, 128 x 128,
+# learning rate 1e-3; the final runs train with `--backend sbx` (benchmarks/training_speed.py,
+# docs/TRAINING.md). Tried (heading, seed 0): one gradient step per 8 transitions without n-step
+# returns (plateau near -400, 3-step returns near -290), 5-step returns, 256 x 256 at 3e-4 with
+# tau 0.005, 8 envs.
 Parafoil9DOF-Heading-v0: &defaults
-  n_timesteps: 300000
+  n_timesteps: 500000
   n_envs: 16
   policy: MlpPolicy
   train_on: benchmark
@@ -18,15 +19,18 @@ Parafoil9DOF-Heading-v0: &defaults
   gamma: 0.98
   tau: 0.01
   train_freq: 1
-  gradient_steps: 2
+  gradient_steps: 4
+  n_steps: 3
   policy_kwargs: {net_arch: [128, 128]}
   eval_freq: 40000
   n_eval_episodes: 16
 
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
+  n_timesteps: 600000
   gamma: 0.99
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
+  n_timesteps: 1000000
   gamma: 0.99
