@@ -32,5 +32,6 @@ Parafoil9DOF-HeightLoss-v0:
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
-  n_timesteps: 1000000
+  # set by the session's compute, not by a plateau (docs/TRAINING.md)
+  n_timesteps: 600000
   gamma: 0.99
