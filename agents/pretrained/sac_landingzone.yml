@@ -1,4 +1,5 @@
 algo: sac
+backend: sbx
 env_id: Parafoil9DOF-LandingZone-v0
 hyperparameters:
   batch_size: 256
@@ -26,12 +27,13 @@ hyperparameters:
     - 8.0
   eval_freq: 40000
   gamma: 0.99
-  gradient_steps: 2
+  gradient_steps: 4
   learning_rate: 0.001
   learning_starts: 10000
   n_envs: 16
   n_eval_episodes: 16
-  n_timesteps: 300000
+  n_steps: 3
+  n_timesteps: 600000
   normalize:
     norm_obs: true
     norm_reward: false
@@ -44,5 +46,5 @@ hyperparameters:
   train_freq: 1
   train_on: benchmark
 n_envs: 16
-seed: 3
-timesteps: 300000
+seed: 2
+timesteps: 600000
