@@ -29,7 +29,7 @@ RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_
 # "<algo>_residual": the algorithm as a residual on the task's reference controller (agents/hybrid.py)
 ALGOS = ("ppo", "sac", "ppo_residual")
 # "sb3": Stable-Baselines3 with torch (the default and the reference); "sbx": SBX, its JAX port by the
-# same authors (same API, `pip install -e ".[sbx]"`; SAC about 2x the env-steps/s, docs/TRAINING.md)
+# same authors (same API, `pip install -e ".[sbx]"`; twice SB3's gradient steps/s for SAC here, docs/TRAINING.md)
 BACKENDS = ("sb3", "sbx")
 EVAL_SEED_OFFSET = 10_000
 CHECKPOINT = re.compile(r"rl_model_(\d+)_steps\.zip$")
