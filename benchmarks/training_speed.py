@@ -39,8 +39,7 @@ def main():
         shutil.rmtree(out, ignore_errors=True)
     settings = " ".join(args.set) or "file defaults"
     print(f"{args.algo} ({args.backend}) {args.env} ({settings}, {args.threads} thread): {args.timesteps} steps in "
-          f"{wall:.1f} s = "
-          f"{args.timesteps / wall:,.0f} env-steps/s")
+          f"{wall:.1f} s = {args.timesteps / wall:,.0f} env-steps/s")
 
 
 if __name__ == "__main__":
