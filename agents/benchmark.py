@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import trim_mean
 
+from agents import run_record
 from agents.evaluation import (
     CONDITIONS,
     FRAME_SKIP,
@@ -245,59 +246,35 @@ def headline(results):
     return "\n".join(lines) + "\n"
 
 
-def training_times(runs, env_ids, seeds):
-    """Markdown table of the training runs' steps and wall-clock (from each run's train_time.txt)."""
-    lines = ["| algorithm | task | seed | steps | wall-clock (min) |", "|---|---|---:|---:|---:|"]
-    for env_id in env_ids:
-        for algo in ALGOS:
-            for seed in seeds:
-                f = Path(runs) / run_name(algo, env_id, seed) / "train_time.txt"
-                if f.exists():
-                    secs, _, _, steps = f.read_text().split()[:4]
-                    lines.append(f"| {algo.upper()} | {task_for(env_id).short_name()} | {seed} | {steps} | "
-                                 f"{float(secs) / 60:.1f} |")
-    return "\n".join(lines) + "\n"
+def same(a, b):
+    """Equal as stored (NaN equal to NaN)."""
+    return json.dumps(a, default=float, sort_keys=True) == json.dumps(b, default=float, sort_keys=True)
 
 
-def learning_curves(runs, env_ids, seeds, path):
-    """Evaluation return against environment steps and wall-clock, every algorithm and seed."""
-    import csv
-
-    import matplotlib.pyplot as plt
-
-    colors = dict(zip(ALGOS, ("tab:blue", "tab:red", "tab:green"), strict=True))
-    fig, axes = plt.subplots(len(env_ids), 2, figsize=(11, 3.2 * len(env_ids)), squeeze=False)
-    for row, env_id in enumerate(env_ids):
-        for algo in ALGOS:
-            for seed in seeds:
-                f = Path(runs) / run_name(algo, env_id, seed) / "progress.csv"
-                if not f.exists():
-                    continue
-                with open(f) as fh:
-                    data = list(csv.DictReader(fh))
-                evals = [r for r in data if r.get("eval/mean_reward")]
-                timed = [r for r in data if r.get("time/time_elapsed")]
-                if not evals or not timed:
-                    continue
-                steps = np.array([float(r["time/total_timesteps"]) for r in evals])
-                # SB3 logs evaluations and timings on different rows: wall-clock at an evaluation's step
-                wall = np.interp(steps, [float(r["time/total_timesteps"]) for r in timed],
-                                 [float(r["time/time_elapsed"]) / 60 for r in timed])
-                ret = [float(r["eval/mean_reward"]) for r in evals]
-                label = algo.upper() if seed == seeds[0] else None
-                axes[row, 0].plot(steps, ret, color=colors[algo], alpha=0.7, label=label)
-                axes[row, 1].plot(wall, ret, color=colors[algo], alpha=0.7, label=label)
-        axes[row, 0].set_ylabel(f"{task_for(env_id).short_name()}\neval return")
-        axes[row, 0].set_xlabel("environment steps")
-        axes[row, 1].set_xlabel("wall-clock (min, one core of the 2-core machine)")
-        for ax in axes[row]:
-            ax.grid(alpha=0.3)
-            if ax.get_legend_handles_labels()[0]:
-                ax.legend(fontsize=8)
-    fig.suptitle("Learning curves (EvalCallback: deterministic policy, 16 fixed episodes of the training mix)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+def merge(stored, results, algos):
+    """`stored` with the rows of `results` (an evaluation of some tasks, conditions and `algos`) in place
+    of its own: the analytic rows evaluated again must equal the stored ones (the same scenarios and
+    code), else the stored learned rows would be compared against another reference."""
+    merged = dict(stored)
+    for key, entry in results.items():
+        if key not in stored:
+            merged[key] = entry
+            continue
+        old = stored[key]
+        analytic = [name for name in entry["controllers"] if name.split("-")[0] not in ALGOS]
+        changed = [name for name in analytic if not same(old["controllers"].get(name), entry["controllers"][name])]
+        if changed or not same(old["reference"], entry["reference"]):
+            raise ValueError(f"{key}: the analytic rows {changed or [old['reference']['name']]} differ from the "
+                             "stored ones; evaluate every controller again instead of updating")
+        controllers = {name: rows for name, rows in old["controllers"].items() if name.split("-")[0] not in algos}
+        controllers.update((name, rows) for name, rows in entry["controllers"].items() if name not in analytic)
+        order = [name for name in controllers if name.split("-")[0] not in ALGOS]
+        order += sorted((name for name in controllers if name not in order),
+                        key=lambda name: (ALGOS.index(name.split("-")[0]), name))
+        rl = {**old["rl"], **entry["rl"]}
+        merged[key] = {"controllers": {name: controllers[name] for name in order},
+                       "rl": {algo: rl[algo] for algo in ALGOS if algo in rl}, "reference": old["reference"]}
+    return merged
 
 
 def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_SKIP, base_seed=BASE_SEED,
@@ -389,6 +366,8 @@ def main(argv=None):
                         help=f"first scenario seed (default {BASE_SEED}; another value gives unseen scenarios)")
     parser.add_argument("--baselines-only", action="store_true", help="only the analytic controllers (no RL)")
     parser.add_argument("--algos", nargs="+", default=list(ALGOS), choices=ALGOS, help="learned controllers")
+    parser.add_argument("--update", action="store_true",
+                        help="replace only the evaluated rows (--env x --conditions x --algos) in --out/benchmark.json")
     args = parser.parse_args(argv)
     import matplotlib
 
@@ -407,16 +386,24 @@ def main(argv=None):
                       progress_bar=False, checkpoint_freq=10**9)
     results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained,
                         base_seed=args.base_seed, baselines_only=args.baselines_only, algos=args.algos)
+    note = ""
+    if args.update and (args.out / "benchmark.json").exists():
+        results = merge(json.loads((args.out / "benchmark.json").read_text()), results, args.algos)
+        note = f" (updated: {', '.join(args.algos)} on {', '.join(args.env)})"
     (args.out / "benchmark.json").write_text(json.dumps(results, indent=1, default=float))
     table = markdown(results, args.episodes, args.base_seed)
-    times = "" if args.pretrained or args.baselines_only else \
-        "\n## Training runs\n\n" + training_times(args.runs, args.env, args.seeds)
+    times = ""
+    if not (args.pretrained or args.baselines_only):
+        runs = [run for env_id in args.env for algo in args.algos for seed in args.seeds
+                if (run := Path(args.runs) / run_name(algo, env_id, seed)).joinpath("progress.csv").exists()]
+        record = run_record.add(runs, args.out / "training_runs.json")
+        prefix = f"{Path(args.runs)}/"
+        times = "\n## Training runs\n\n" + run_record.training_times(record, prefix)
+        run_record.plot(record, args.out / "learning_curves.png", (prefix,))
     summary = "" if args.baselines_only else f"## Headline: IQM [95 % CI], verdict against the reference\n\n" \
         f"{headline(results)}\n## All rows\n\n"
     (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{summary}{table}\nEvaluation time "
-                                           f"{time.time() - started:.0f} s.\n" + times)
-    if not (args.pretrained or args.baselines_only):
-        learning_curves(args.runs, args.env, args.seeds, args.out / "learning_curves.png")
+                                           f"{time.time() - started:.0f} s{note}.\n" + times)
     trajectory_figure(args.env, args.runs, args.seeds, args.pretrained, args.out / "benchmark_trajectories.png",
                       base_seed=args.base_seed, baselines_only=args.baselines_only)
     if args.export_pretrained and not args.quick:

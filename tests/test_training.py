@@ -65,6 +65,33 @@ def test_quick_benchmark_runs_end_to_end(tmp_path):
     miss = [r["miss_m"] for r in data["Parafoil9DOF-LandingZone-v0|nominal"]["controllers"]["random"]]
     assert len(miss) == 4 and np.isfinite(miss).all()
     assert (tmp_path / "benchmark.md").exists() and (tmp_path / "learning_curves.png").exists()
+    record = json.loads((tmp_path / "training_runs.json").read_text())
+    assert sorted((e["algo"], e["timesteps"]) for e in record.values()) == \
+        [("ppo", 4096), ("ppo_residual", 4096), ("sac", 600)]
+    assert all(e["train_time"].endswith("steps") and e["env_id"] == "Parafoil9DOF-LandingZone-v0"
+               for e in record.values())
+    assert "| SAC | landingzone | 0 | 600 |" in (tmp_path / "benchmark.md").read_text()
+
+
+def test_an_update_replaces_only_the_evaluated_algorithms_rows():
+    def entry(rows):
+        return {"controllers": rows, "rl": {a: {"iqm": v} for a, v in (("ppo", 1.0), ("sac", 2.0))
+                                            if f"{a}-seed0" in rows},
+                "reference": {"name": "guidance", "iqm": 0.5, "ci95": [0.4, 0.6]}}
+
+    stored = {"task|nominal": entry({"guidance": [{"miss_m": math.nan}], "ppo-seed0": [{"miss_m": 3.0}],
+                                     "sac-seed0": [{"miss_m": 9.0}]})}
+    update = {"task|nominal": entry({"guidance": [{"miss_m": math.nan}], "sac-seed0": [{"miss_m": 4.0}],
+                                     "sac-seed1": [{"miss_m": 5.0}]})}
+    update["task|nominal"]["rl"] = {"sac": {"iqm": 4.5}}
+    merged = benchmark.merge(stored, update, ["sac"])["task|nominal"]
+    assert list(merged["controllers"]) == ["guidance", "ppo-seed0", "sac-seed0", "sac-seed1"]
+    assert merged["controllers"]["ppo-seed0"] == [{"miss_m": 3.0}] and merged["controllers"]["sac-seed0"] == \
+        [{"miss_m": 4.0}]
+    assert merged["rl"] == {"ppo": {"iqm": 1.0}, "sac": {"iqm": 4.5}}
+    update["task|nominal"]["controllers"]["guidance"] = [{"miss_m": 1.0}]
+    with pytest.raises(ValueError, match="guidance"):
+        benchmark.merge(stored, update, ["sac"])
 
 
 def test_enjoy_renders_a_rollout(tmp_path):
