@@ -126,6 +126,23 @@ def test_reward_terms_sum_to_the_reward():
         assert r == pytest.approx(sum(v for k, v in info.items() if k.startswith("reward_")))
 
 
+def test_the_glide_term_telescopes_to_the_change_of_the_predicted_miss():
+    """Off by default; weighted 1 its sum over an episode is the predicted miss's reduction / 10 m."""
+    from parafoil_env.envs.tasks.landing import predicted_miss
+
+    env = gym.make("Parafoil9DOF-LandingZone-v0", reward_weights={"glide": 1.0}, wind_speed=(3.0, 3.0))
+    _, info = env.reset(seed=1)
+    assert gym.make("Parafoil9DOF-LandingZone-v0").unwrapped.engine.weights["glide"] == 0.0
+    total, first, term = 0.0, predicted_miss(info["state"], 0.0, 0.0), False
+    while not term:
+        _, _, term, trunc, info = env.step(np.array([-1.0, 0.1]))
+        total += info["reward_glide"]
+        assert not trunc
+    assert total == pytest.approx((first - predicted_miss(info["state"], 0.0, 0.0)) / 10.0, rel=1e-9)
+    # at touchdown the joint is a few metres above the ground: the prediction is the miss within metres
+    assert predicted_miss(info["state"], 0.0, 0.0) == pytest.approx(info["distance_m"], abs=5.0)
+
+
 def test_steady_wind_carries_the_glide():
     """Zero action in a steady wind: same air-relative motion, ground track shifted by wind x time."""
     sims = []

@@ -13,6 +13,7 @@ from parafoil_env.envs.tasks.base import Task
 
 SCHEMA = base.task_schema(
     task_vars=[*base.TARGET_VARS, Column("previous_distance_m", "horizontal distance at the previous step, m"),
+               Column("previous_predicted_miss_m", "predicted miss at the previous step (NaN before the first), m"),
                Column("success_radius_m", "a touchdown this close to the target is a success, m"), base.REGION_VAR],
     metrics=[base.DISTANCE_METRIC, Column("payload_height_m", "height of the payload CG, m"),
              Column("vertical_speed_m_s", "payload CG sink rate, m/s"),
@@ -20,7 +21,9 @@ SCHEMA = base.task_schema(
     terms=[Term("progress", 1.0, "reduction of the horizontal distance / 10 m, per step"),
            Term("miss", 10.0, "-distance / success radius at touchdown; -region radius / success radius "
                               "on leaving the region or diverging"),
-           Term("touchdown_speed", 5.0, "-|payload velocity| / 5 m/s at touchdown")],
+           Term("touchdown_speed", 5.0, "-|payload velocity| / 5 m/s at touchdown"),
+           Term("glide", 0.0, "reduction of the predicted miss / 10 m, per step (the touchdown point at the "
+                              "current ground velocity and sink rate; off by default)")],
     obs=[Obs("target_forward", "forward distance to the target", "heading frame, m", 500.0),
          Obs("target_right", "rightward distance to the target", "heading frame, m", 500.0),
          Obs("height", "height of the joint C", "m", 600.0),
@@ -28,6 +31,14 @@ SCHEMA = base.task_schema(
          Obs("ground_right", "rightward ground speed", "heading frame, m/s (wind shows here)", 15.0)],
 )
 T, M, R, O, _SCALE, _OFFSET = SCHEMA.kernel_constants()
+
+
+@njit(cache=True, error_model="numpy")
+def predicted_miss(x, north, east):
+    """Horizontal distance from the point (north, east) to where the joint would reach the ground
+    holding its ground velocity and sink rate (at least 0.5 m/s), m."""
+    t_go = max(-x[2], 0.0) / max(x[17], 0.5)
+    return math.hypot(north - (x[0] + x[15] * t_go), east - (x[1] + x[16] * t_go))
 
 
 @njit(cache=True, error_model="numpy")
@@ -45,6 +56,10 @@ def landing_evaluate(X, B, W, P, TASK, T_, OBS, TERMS, METRICS, CODE, SUCCESS):
         base.put(obs, O.ground_right, gr, _SCALE, _OFFSET)
         TERMS[i, R.progress] = (task[T.previous_distance_m] - dist) / 10.0 if CODE[i] != base.NONFINITE else 0.0
         task[T.previous_distance_m] = dist
+        predicted = predicted_miss(x, task[T.target_north_m], task[T.target_east_m])
+        previous = task[T.previous_predicted_miss_m]
+        TERMS[i, R.glide] = 0.0 if math.isnan(previous) or CODE[i] == base.NONFINITE else (previous - predicted) / 10.0
+        task[T.previous_predicted_miss_m] = predicted
         TERMS[i, R.miss] = 0.0
         TERMS[i, R.touchdown_speed] = 0.0
         SUCCESS[i] = False
@@ -99,6 +114,7 @@ class LandingTask(Task):
         dist = self.release(sim, i, rng, "start_distance", randomization, wind)
         task[i, T.target_north_m] = task[i, T.target_east_m] = 0.0
         task[i, T.previous_distance_m] = dist
+        task[i, T.previous_predicted_miss_m] = math.nan
         task[i, T.success_radius_m] = self.options["success_radius"]
         task[i, T.region_radius_m] = self.options["region_radius"]
 
