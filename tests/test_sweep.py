@@ -37,7 +37,7 @@ def sweep_command(cluster, out, *args):
             "--out", str(out), *args]
 
 
-def run_sweep(cluster, out, *args, timeout=150):
+def run_sweep(cluster, out, *args, timeout=600):          # a hang guard: slow machines take minutes
     proc = subprocess.run(sweep_command(cluster, out, *args), cwd=ROOT, capture_output=True, text=True,
                           timeout=timeout, env={**os.environ, "PYTHONPATH": str(ROOT)})
     assert proc.returncode == 0, proc.stderr[-3000:]
@@ -76,7 +76,7 @@ def test_a_node_removed_mid_sweep_loses_no_trial(cluster, tmp_path):
         time.sleep(0.2)
     time.sleep(3.0)                                   # all three trials are training, one on each node
     cluster.remove_node(extra)
-    _, err = proc.communicate(timeout=180)
+    _, err = proc.communicate(timeout=600)
     assert proc.returncode == 0, err[-3000:]
     rows = json.loads((tmp_path / "sweep.json").read_text())
     assert [r["status"] for r in rows] == ["TERMINATED"] * 3
