@@ -98,6 +98,12 @@ def controller_for(algo, env_id, model, norm):
     return lambda env: agent
 
 
+def algo_of(label):
+    """The learned algorithm of a controller label ('sac-seed2' -> 'sac'); None for an analytic controller."""
+    head = label.split("-")[0]
+    return head if head in ALGOS else None
+
+
 def find_models(runs, algo, env_id, seeds, pretrained):
     """[(label, model zip, vecnormalize pkl)] of the trained agents to evaluate."""
     if pretrained:
@@ -176,7 +182,7 @@ def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_sk
                     wins.append(np.mean(s < ref))
                 if per_seed:
                     iqm, lo, hi = iqm_ci(per_seed)
-                    pooled_rows = [r for lab, rows in entry["controllers"].items() if lab.split("-")[0] == algo
+                    pooled_rows = [r for lab, rows in entry["controllers"].items() if algo_of(lab) == algo
                                    for r in rows]
                     entry["rl"][algo] = {"iqm": iqm, "ci95": [lo, hi], "p_beats_reference": float(np.mean(wins)),
                                          "seeds": len(per_seed), "pooled": table_row(algo, pooled_rows, task)[1]}
@@ -261,16 +267,16 @@ def merge(stored, results, algos):
             merged[key] = entry
             continue
         old = stored[key]
-        analytic = [name for name in entry["controllers"] if name.split("-")[0] not in ALGOS]
+        analytic = [name for name in entry["controllers"] if algo_of(name) is None]
         changed = [name for name in analytic if not same(old["controllers"].get(name), entry["controllers"][name])]
         if changed or not same(old["reference"], entry["reference"]):
             raise ValueError(f"{key}: the analytic rows {changed or [old['reference']['name']]} differ from the "
                              "stored ones; evaluate every controller again instead of updating")
-        controllers = {name: rows for name, rows in old["controllers"].items() if name.split("-")[0] not in algos}
-        controllers.update((name, rows) for name, rows in entry["controllers"].items() if name not in analytic)
-        order = [name for name in controllers if name.split("-")[0] not in ALGOS]
-        order += sorted((name for name in controllers if name not in order),
-                        key=lambda name: (ALGOS.index(name.split("-")[0]), name))
+        controllers = {name: rows for name, rows in old["controllers"].items() if algo_of(name) not in algos}
+        controllers.update((name, rows) for name, rows in entry["controllers"].items() if algo_of(name))
+        # analytic rows first in their stored order, then the learned ones by algorithm and label
+        order = sorted(controllers, key=lambda name: (-1, "") if algo_of(name) is None
+                       else (ALGOS.index(algo_of(name)), name))
         rl = {**old["rl"], **entry["rl"]}
         merged[key] = {"controllers": {name: controllers[name] for name in order},
                        "rl": {algo: rl[algo] for algo in ALGOS if algo in rl}, "reference": old["reference"]}

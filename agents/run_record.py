@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -63,13 +64,20 @@ def add(runs, path=RECORD):
     return record
 
 
+def trained(entry):
+    """(seconds, steps) of a finished run's training ('X s for N steps'); None for a stopped run."""
+    match = re.fullmatch(r"([\d.]+) s for (\d+) steps", entry["train_time"])
+    return (float(match[1]), int(match[2])) if match else None
+
+
 def wall_clock_s(entry):
     """Seconds at each evaluation: logged, or (entries recorded before 0.2.0) at the run's mean rate
-    (train_time; a resumed run's rate over the steps it trained)."""
+    (train_time; a resumed run's rate over the steps it trained); None if neither is known."""
     if entry.get("eval_wall_s"):
         return np.array(entry["eval_wall_s"])
-    secs, _, _, steps = entry["train_time"].split()[:4]
-    return np.array(entry["eval_timesteps"]) * float(secs) / float(steps)
+    if (done := trained(entry)) is None:
+        return None
+    return np.array(entry["eval_timesteps"]) * done[0] / done[1]
 
 
 def runs_under(record, prefixes=("runs/final/",)):
@@ -100,13 +108,15 @@ def plot(record, path, prefixes=("runs/final/",)):
             labelled.add(name)
             style = {"color": colors[algo], "alpha": 0.7, "label": label, "ls": ("-", "--", ":", "-.")[index % 4]}
             axes[row, 0].plot(entry["eval_timesteps"], entry["eval_mean_return"], **style)
-            axes[row, 1].plot(wall_clock_s(entry) / 60, entry["eval_mean_return"], **style)
+            if (wall := wall_clock_s(entry)) is not None:
+                axes[row, 1].plot(wall / 60, entry["eval_mean_return"], **style)
         axes[row, 0].set_ylabel(f"{task_for(env_id).short_name()}\neval return")
         axes[row, 0].set_xlabel("environment steps")
         axes[row, 1].set_xlabel("wall-clock (min, one core of the 2-core machine)")
         for ax in axes[row]:
             ax.grid(alpha=0.3)
-            ax.legend(fontsize=8)
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=8)
     fig.suptitle("Learning curves (EvalCallback: deterministic policy, 16 fixed episodes of the training mix)")
     fig.tight_layout()
     fig.savefig(path, dpi=90)
@@ -114,13 +124,13 @@ def plot(record, path, prefixes=("runs/final/",)):
 
 
 def training_times(record, prefix="runs/final/"):
-    """Markdown table of the steps and wall-clock of the runs under `prefix`."""
+    """Markdown table of the steps and wall-clock of the finished runs under `prefix`."""
     lines = ["| algorithm | task | seed | steps | wall-clock (min) |", "|---|---|---:|---:|---:|"]
     for env_id, entries in sorted(runs_under(record, (prefix,)).items()):
         for _, entry in sorted(entries, key=lambda e: (ALGOS.index(e[1]["algo"]), e[1]["seed"])):
-            secs, _, _, steps = entry["train_time"].split()[:4]
-            lines.append(f"| {entry['algo'].upper()} | {task_for(env_id).short_name()} | {entry['seed']} | "
-                         f"{steps} | {float(secs) / 60:.1f} |")
+            if (done := trained(entry)) is not None:
+                lines.append(f"| {entry['algo'].upper()} | {task_for(env_id).short_name()} | {entry['seed']} | "
+                             f"{done[1]} | {done[0] / 60:.1f} |")
     return "\n".join(lines) + "\n"
 
 
