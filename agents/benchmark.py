@@ -32,6 +32,7 @@ from agents.evaluation import (
     evaluate,
     make_eval_env,
 )
+from agents.features import Features
 from agents.hybrid import ResidualController
 from agents.training import ALGOS, run_name
 from baselines.landing import PrecisionLandingPolicy
@@ -78,23 +79,26 @@ def pretrained_path(algo, env_id):
     return Path(__file__).parent / "pretrained" / f"{algo}_{task_for(env_id).short_name()}"
 
 
-def residual_scale(model_path):
-    """The residual scale a hybrid was trained with: its run's config.yml, or <pretrained>.yml."""
+def training_hyperparameters(model_path):
+    """The resolved hyperparameters of a model's training run: its run's config.yml, or <pretrained>.yml."""
     import yaml
 
     model_path = Path(model_path)
     for config in (model_path.with_name("config.yml"), model_path.with_suffix(".yml")):
         if config.exists():
-            return float(yaml.safe_load(config.read_text())["hyperparameters"]["residual_scale"])
-    raise FileNotFoundError(f"no config.yml beside {model_path} to read the residual scale from")
+            return yaml.safe_load(config.read_text())["hyperparameters"]
+    raise FileNotFoundError(f"no config.yml beside {model_path} to read its training settings from")
 
 
 def controller_for(algo, env_id, model, norm):
-    """env -> controller for a trained agent (a residual hybrid flies on its reference)."""
+    """env -> controller for a trained agent, with the observation features it was trained on (a
+    residual hybrid flies on its reference)."""
+    hyperparameters = training_hyperparameters(model)
+    features = Features(env_id, hyperparameters.get("features", ()))
     if algo.endswith("_residual"):
-        scale = residual_scale(model)
-        return lambda env: ResidualController(env, algo, model, norm, scale, env_id)
-    agent = SB3Controller(algo, model, norm)
+        scale = float(hyperparameters["residual_scale"])
+        return lambda env: ResidualController(env, algo, model, norm, scale, env_id, features)
+    agent = SB3Controller(algo, model, norm, features)
     return lambda env: agent
 
 
@@ -373,7 +377,8 @@ def main(argv=None):
     parser.add_argument("--baselines-only", action="store_true", help="only the analytic controllers (no RL)")
     parser.add_argument("--algos", nargs="+", default=list(ALGOS), choices=ALGOS, help="learned controllers")
     parser.add_argument("--update", action="store_true",
-                        help="replace only the evaluated rows (--env x --conditions x --algos) in --out/benchmark.json")
+                        help="replace only the evaluated rows (--env x --conditions x --algos) in --out/benchmark.json "
+                             "(benchmark_trajectories.png is left as it is)")
     args = parser.parse_args(argv)
     import matplotlib
 
@@ -394,8 +399,9 @@ def main(argv=None):
                         base_seed=args.base_seed, baselines_only=args.baselines_only, algos=args.algos)
     note = ""
     if args.update and (args.out / "benchmark.json").exists():
-        results = merge(json.loads((args.out / "benchmark.json").read_text()), results, args.algos)
-        note = f" (updated: {', '.join(args.algos)} on {', '.join(args.env)})"
+        evaluated = [] if args.baselines_only else args.algos
+        results = merge(json.loads((args.out / "benchmark.json").read_text()), results, evaluated)
+        note = f" (updated: {', '.join(args.algos)} on {', '.join(args.env)}; trajectory figure not redrawn)"
     (args.out / "benchmark.json").write_text(json.dumps(results, indent=1, default=float))
     table = markdown(results, args.episodes, args.base_seed)
     times = ""
@@ -410,8 +416,9 @@ def main(argv=None):
         f"{headline(results)}\n## All rows\n\n"
     (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{summary}{table}\nEvaluation time "
                                            f"{time.time() - started:.0f} s{note}.\n" + times)
-    trajectory_figure(args.env, args.runs, args.seeds, args.pretrained, args.out / "benchmark_trajectories.png",
-                      base_seed=args.base_seed, baselines_only=args.baselines_only)
+    if not args.update:          # the figure shows every task and algorithm; an update evaluates some
+        trajectory_figure(args.env, args.runs, args.seeds, args.pretrained, args.out / "benchmark_trajectories.png",
+                          base_seed=args.base_seed, baselines_only=args.baselines_only)
     if args.export_pretrained and not args.quick:
         export_pretrained(args.env, args.runs, args.seeds, args.episodes, args.algos)
     print(table)

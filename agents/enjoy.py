@@ -14,8 +14,8 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-from agents.benchmark import pretrained_path
-from agents.evaluation import FRAME_SKIP, SB3Controller
+from agents.benchmark import controller_for, pretrained_path
+from agents.evaluation import FRAME_SKIP
 from agents.training import ALGOS
 from parafoil_env.envs import ENV_IDS
 
@@ -38,7 +38,7 @@ def main(argv=None):
         norm = model.with_suffix(".pkl")
     if not model.exists():
         parser.error(f"no model at {model}; train one with python train.py --algo {args.algo} --env {args.env}")
-    agent = SB3Controller(args.algo, model, norm)
+    agent = controller_for(args.algo, args.env, model, norm)(None)     # with its training run's features
     env = gym.make(args.env, render_mode="rgb_array", frame_skip=FRAME_SKIP)
     if args.out.suffix == ".mp4":
         env = gym.wrappers.RecordVideo(env, str(args.out.parent), name_prefix=args.out.stem, disable_logger=True,

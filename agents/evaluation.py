@@ -59,9 +59,10 @@ CHUNK = 64                # rows per network evaluation (SB3Controller.predict)
 
 
 class SB3Controller:
-    """A trained SB3 (or SBX) model with its observation normalisation."""
+    """A trained SB3 (or SBX) model with its observation features (`agents.features.Features`, those
+    of its training run) and normalisation."""
 
-    def __init__(self, algo, model_path, vecnormalize_path=None):
+    def __init__(self, algo, model_path, vecnormalize_path=None, features=None):
         import torch
 
         from agents.training import algorithms, backend_of
@@ -69,6 +70,7 @@ class SB3Controller:
         torch.set_num_threads(1)        # results to the last digit need a fixed thread count (training uses 1)
 
         self.model = algorithms(backend_of(model_path))[algo].load(model_path, device="cpu")
+        self.features = features
         self.norm = None
         if vecnormalize_path is not None:
             with open(vecnormalize_path, "rb") as fh:
@@ -78,15 +80,16 @@ class SB3Controller:
         """Actions for a batch; row i of the batch goes through the network at row i % CHUNK of a
         block of CHUNK rows (zero-padded), so that its action is the same float for float whatever
         the batch size (the linear algebra's rounding depends on the block it is computed in)."""
-        obs = self.norm.normalize_obs(observation) if self.norm is not None else observation
+        obs = np.atleast_2d(observation)
+        if self.features:
+            obs = self.features(obs)
+        obs = self.norm.normalize_obs(obs) if self.norm is not None else obs
         obs = np.asarray(obs, dtype=np.float32)
-        if obs.ndim == 1:
-            return self.predict(obs[None], state, episode_start, deterministic)[0][0], state
         padded = np.zeros((-(-len(obs) // CHUNK) * CHUNK, obs.shape[1]), dtype=np.float32)
         padded[:len(obs)] = obs
         blocks = padded.reshape(-1, CHUNK, obs.shape[1])
         actions = np.concatenate([self.model.predict(block, deterministic=deterministic)[0] for block in blocks])
-        return actions[:len(obs)], state
+        return (actions[0] if np.ndim(observation) == 1 else actions[:len(obs)]), state
 
 
 class RandomController:

@@ -66,9 +66,9 @@ class ResidualVecEnv(VecEnvWrapper):
 class ResidualController:
     """A trained residual agent on top of the reference controller bound to `env`."""
 
-    def __init__(self, env, algo, model_path, vecnormalize_path, scale, env_id):
+    def __init__(self, env, algo, model_path, vecnormalize_path, scale, env_id, features=None):
         self.reference = reference_factory(env_id)(env)
-        self.agent = SB3Controller(algo, model_path, vecnormalize_path)
+        self.agent = SB3Controller(algo, model_path, vecnormalize_path, features)
         self.scale = scale
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):

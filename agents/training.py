@@ -25,7 +25,7 @@ import numpy as np
 import yaml
 
 RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_eval_episodes", "train_on",
-            "residual_scale")
+            "residual_scale", "features")
 # "<algo>_residual": the algorithm as a residual on the task's reference controller (agents/hybrid.py)
 ALGOS = ("ppo", "sac", "ppo_residual")
 # "sb3": Stable-Baselines3 with torch (the default and the reference); "sbx": SBX, its JAX port by the
@@ -85,7 +85,8 @@ def load_hyperparams(algo, env_id, path=None):
         raise ValueError(f"hyperparameter file {path} must map env ids to settings and contain {env_id!r}")
     entry = dict(table[env_id])
     for key, kind in (("n_timesteps", (int, float)), ("n_envs", int), ("env_kwargs", dict), ("normalize", dict),
-                      ("eval_freq", int), ("n_eval_episodes", int), ("train_on", str), ("residual_scale", float)):
+                      ("eval_freq", int), ("n_eval_episodes", int), ("train_on", str), ("residual_scale", float),
+                      ("features", list)):
         if key in entry and not isinstance(entry[key], kind):
             raise ValueError(f"{path}: {env_id}.{key} must be {kind}, got {entry[key]!r}")
     return entry
@@ -105,9 +106,12 @@ def training_distribution(name):
     return json.loads(json.dumps(TRAINING_MIX))          # lists, as a YAML file would give them
 
 
-def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=None):
+def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=None, features=()):
+    """The SB3 vector env of a run: the native env, then the residual hybrid's reference action and
+    the observation features (`agents.features`) appended to the observation, then the episode monitor."""
     from stable_baselines3.common.vec_env import VecMonitor
 
+    from agents.features import Features, FeatureVecEnv
     from parafoil_env.envs.sb3 import ParafoilSB3VecEnv
 
     venv = ParafoilSB3VecEnv(env_id, num_envs=n_envs, reset_seed=reset_seed, **env_kwargs)
@@ -116,6 +120,8 @@ def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=
         from agents.hybrid import ResidualVecEnv
 
         venv = ResidualVecEnv(venv, residual_scale)
+    if features:
+        venv = FeatureVecEnv(venv, Features(env_id, features))
     return VecMonitor(venv, info_keywords=("is_success",) if "Heading" not in env_id else ())
 
 
@@ -249,9 +255,10 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     (run / "config.yml").write_text(yaml.safe_dump({"algo": algo, "backend": backend, "env_id": env_id, "seed": seed,
                                                     "n_envs": n_envs, "timesteps": total, "hyperparameters": entry}))
     set_random_seed(seed)
-    venv = make_venv(env_id, n_envs, env_kwargs, seed, residual_scale=residual)
+    features = entry.get("features", [])
+    venv = make_venv(env_id, n_envs, env_kwargs, seed, residual_scale=residual, features=features)
     eval_venv = make_venv(env_id, min(n_eval, 8), env_kwargs, seed + EVAL_SEED_OFFSET,
-                          reset_seed=seed + EVAL_SEED_OFFSET, residual_scale=residual)
+                          reset_seed=seed + EVAL_SEED_OFFSET, residual_scale=residual, features=features)
     cls = algos[algo]
     if resume:
         paths = _paths(Path(resume).parent, int(CHECKPOINT.search(str(resume)).group(1)))

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from agents import benchmark
-from agents.evaluation import evaluate
+from agents.evaluation import CHUNK, evaluate
 from agents.training import load_hyperparams, train
 from baselines.policies import NDIHeadingPolicy
 from parafoil_env.envs.tasks.heading import min_time_error
@@ -71,6 +71,12 @@ def test_quick_benchmark_runs_end_to_end(tmp_path):
     assert all(e["train_time"].endswith("steps") and e["env_id"] == "Parafoil9DOF-LandingZone-v0"
                for e in record.values())
     assert "| SAC | landingzone | 0 | 600 |" in (tmp_path / "benchmark.md").read_text()
+    # an update of the analytic rows re-evaluates them identically, keeps the learned rows and the figure
+    (tmp_path / "benchmark_trajectories.png").unlink()
+    benchmark.main(["--baselines-only", "--update", "--out", str(tmp_path), "--env", "Parafoil9DOF-LandingZone-v0",
+                    "--conditions", "nominal", "--episodes", "4"])
+    assert benchmark.same(json.loads((tmp_path / "benchmark.json").read_text()), data)
+    assert not (tmp_path / "benchmark_trajectories.png").exists()
 
 
 def test_an_update_replaces_only_the_evaluated_algorithms_rows():
@@ -190,6 +196,8 @@ def test_sbx_backend_trains_resumes_exactly_and_evaluates_like_the_model(tmp_pat
     np.testing.assert_array_equal(a.predict(obs)[0], b.predict(obs)[0])       # resumed = uninterrupted
     assert not np.allclose(a.model.predict(obs, deterministic=True)[0],       # and it trained after 400 steps
                            checkpoint.model.predict(obs, deterministic=True)[0])
-    np.testing.assert_array_equal(a.predict(obs)[0], a.model.predict(a.norm.normalize_obs(obs), deterministic=True)[0])
+    block = np.zeros((CHUNK, obs.shape[1]), dtype=np.float32)  # the controller's block (XLA's rounding depends on it)
+    block[:5] = a.norm.normalize_obs(obs)
+    np.testing.assert_array_equal(a.predict(obs)[0], a.model.predict(block, deterministic=True)[0][:5])
     with pytest.raises(ValueError, match="backend"):
         train("sac", timesteps=10, progress_bar=False, backend="jax")

@@ -1,0 +1,92 @@
+"""Observation features an agent computes from its task's observation (the environment is unchanged).
+
+A run's `features` (a hyperparameter-file key, e.g. `features: [touchdown]`) are appended to every
+observation, in training (`FeatureVecEnv`, under the normalisation) and in evaluation
+(`agents.evaluation.SB3Controller`), so that a saved agent always sees the inputs it was trained on.
+Each feature is a function of one task's observation rows, read by name from its schema.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import spaces
+from stable_baselines3.common.vec_env import VecEnvWrapper
+
+from parafoil_env.envs import task_for
+from parafoil_env.envs.schema import OBS_BOUND
+
+TOUCHDOWN_SCALE_M = 200.0
+
+
+def observed(obs, schema, name):
+    """The physical value of the observation row `name` (its scaling undone; clipped rows stay clipped)."""
+    k = getattr(schema.O, name)
+    return obs[:, k].astype(np.float64) * schema.obs_scale[k] + schema.obs_offset[k]
+
+
+def touchdown(obs, schema):
+    """The target seen from the predicted touchdown point, the point where the joint would reach the
+    ground holding its ground velocity and sink rate (at least 0.5 m/s), as the landing task's `glide`
+    term predicts it: (forward, right) in the heading frame / 200 m, clipped as observations are."""
+    forward, right, height, ground_forward, ground_right, sink = (observed(obs, schema, name) for name in (
+        "target_forward", "target_right", "height", "ground_forward", "ground_right", "sink_rate"))
+    t_go = np.maximum(height, 0.0) / np.maximum(sink, 0.5)
+    offset = np.stack([forward - ground_forward * t_go, right - ground_right * t_go], axis=1)
+    return np.clip(offset / TOUCHDOWN_SCALE_M, -OBS_BOUND, OBS_BOUND)
+
+
+# name: (the task whose observation it reads, function, number of entries)
+FEATURES = {"touchdown": ("landing_zone", touchdown, 2)}
+
+
+class Features:
+    """`Features(env_id, names)(obs)`: a batch of the task's observations (the first columns of `obs`;
+    a residual agent's reference action may follow) with the named features appended."""
+
+    def __init__(self, env_id, names=()):
+        task = task_for(env_id)
+        self.names = tuple(names)
+        for name in self.names:
+            if name not in FEATURES:
+                raise ValueError(f"unknown observation feature {name!r}; choose from {sorted(FEATURES)}")
+            if FEATURES[name][0] != task.name:
+                raise ValueError(f"feature {name!r} reads the {FEATURES[name][0]} task's observation, "
+                                 f"not {env_id}'s")
+        self.env_id = env_id
+
+    @property
+    def schema(self):
+        return task_for(self.env_id).schema      # looked up, not stored: a checkpoint pickles the env
+
+    def __bool__(self):
+        return bool(self.names)
+
+    def __call__(self, obs):
+        obs = np.atleast_2d(obs)
+        extra = [FEATURES[name][1](obs, self.schema) for name in self.names]
+        return np.concatenate([obs, *extra], axis=1).astype(np.float32)
+
+    def space(self, space):
+        """`space` (a Box) with the features' entries appended, each within +/- OBS_BOUND."""
+        n = sum(FEATURES[name][2] for name in self.names)
+        bound = np.full(n, OBS_BOUND, dtype=np.float32)
+        return spaces.Box(np.concatenate([space.low, -bound]), np.concatenate([space.high, bound]),
+                          dtype=np.float32)
+
+
+class FeatureVecEnv(VecEnvWrapper):
+    """`FeatureVecEnv(venv, Features(env_id, names))`: the vector env with the features appended to
+    its observations (terminal observations included)."""
+
+    def __init__(self, venv, features):
+        super().__init__(venv, observation_space=features.space(venv.observation_space))
+        self.features = features
+
+    def reset(self):
+        return self.features(self.venv.reset())
+
+    def step_wait(self):
+        obs, rewards, dones, infos = self.venv.step_wait()
+        for i in np.flatnonzero(dones):
+            infos[i]["terminal_observation"] = self.features(infos[i]["terminal_observation"])[0]
+        return self.features(obs), rewards, dones, infos
