@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 from gymnasium import spaces
-from stable_baselines3.common.vec_env import VecEnvWrapper
 
+from agents.vec_wrapper import PicklableVecEnvWrapper
 from parafoil_env.envs import task_for
 from parafoil_env.envs.schema import OBS_BOUND
 
@@ -74,7 +74,7 @@ class Features:
                           dtype=np.float32)
 
 
-class FeatureVecEnv(VecEnvWrapper):
+class FeatureVecEnv(PicklableVecEnvWrapper):
     """`FeatureVecEnv(venv, Features(env_id, names))`: the vector env with the features appended to
     its observations (terminal observations included)."""
 

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 from gymnasium import spaces
-from stable_baselines3.common.vec_env import VecEnvWrapper
 
 from agents.evaluation import REFERENCES, SB3Controller
+from agents.vec_wrapper import PicklableVecEnvWrapper
 from parafoil_env.envs import task_for
 
 
@@ -31,7 +31,7 @@ def combine(reference_action, residual, scale):
     return np.clip(reference_action + scale * np.asarray(residual, dtype=np.float64), -1.0, 1.0).astype(np.float32)
 
 
-class ResidualVecEnv(VecEnvWrapper):
+class ResidualVecEnv(PicklableVecEnvWrapper):
     """`ResidualVecEnv(ParafoilSB3VecEnv(env_id, ...), scale)`: the reference acts, the agent
     adds `scale` times its action. The reference reads the engine (it is bound to `venv`) once
     per step, after the step, as it does when it flies alone. A terminal observation (the next

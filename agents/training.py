@@ -145,6 +145,7 @@ def save_checkpoint(model, directory):
     state = {"raw_env": venv.venv.venv, "monitor": _monitor_state(venv.venv), "last_obs": model._last_obs,
              "last_original_obs": getattr(model, "_last_original_obs", None),
              "last_episode_starts": model._last_episode_starts, "torch_rng": torch.get_rng_state(),
+             "normalized_returns": venv.returns.copy(),      # VecNormalize's running returns (load zeroes them)
              "python_rng": random.getstate(), "jax_keys": _jax_keys(model),
              "numpy_rng": np.random.get_state()}  # noqa: NPY002  (SB3 seeds the legacy global RNG)
     with open(paths["state"], "wb") as fh:
@@ -316,6 +317,8 @@ def _restore_state(model, venv, path):
     if state["last_original_obs"] is not None:
         model._last_original_obs = state["last_original_obs"]
     model._last_episode_starts = state["last_episode_starts"]
+    if "normalized_returns" in state:
+        venv.returns = state["normalized_returns"]
     torch.set_rng_state(state["torch_rng"])
     for (owner, name), key in state.get("jax_keys", {}).items():
         setattr(model if owner == "model" else model.policy, name, key)

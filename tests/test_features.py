@@ -58,3 +58,22 @@ def test_an_agent_trained_with_features_is_evaluated_with_them(tmp_path):
     assert make(None).model.observation_space.shape == (20,)
     rows = evaluate(LANDING, make, "nominal", 2, 0)
     assert len(rows) == 2 and all(np.isfinite(r["miss_m"]) for r in rows)
+
+
+def test_a_residual_run_with_features_checkpoints_and_resumes_exactly(tmp_path):
+    """Both wrappers (the reference's action, the features) pickle with a checkpoint and resume exactly."""
+    import torch
+    from stable_baselines3 import PPO
+
+    short = {"n_envs": 2, "progress_bar": False,
+             "overrides": {"features": ["touchdown"], "n_steps": 64, "batch_size": 64}}
+    full = train("ppo_residual", LANDING, timesteps=512, seed=2, output=tmp_path / "full", checkpoint_freq=256, **short)
+    part = train("ppo_residual", LANDING, timesteps=512, seed=2, output=tmp_path / "part", checkpoint_freq=256, **short)
+    resumed = train("ppo_residual", LANDING, timesteps=512, seed=2, output=tmp_path / "part", checkpoint_freq=10**6,
+                    resume=part / "checkpoints" / "rl_model_256_steps.zip", **short)
+    a = PPO.load(full / "final_model.zip").policy.state_dict()
+    b = PPO.load(resumed / "final_model.zip").policy.state_dict()
+    c = PPO.load(part / "checkpoints" / "rl_model_256_steps.zip").policy.state_dict()
+    assert all(torch.equal(a[k], b[k]) for k in a)
+    assert not all(torch.equal(a[k], c[k]) for k in a)          # it trained after the checkpoint
+    assert PPO.load(full / "final_model.zip").observation_space.shape == (22,)     # 18 + reference 2 + features 2
