@@ -256,15 +256,25 @@ def headline(results):
     return "\n".join(lines) + "\n"
 
 
-def same(a, b):
-    """Equal as stored (NaN equal to NaN)."""
-    return json.dumps(a, default=float, sort_keys=True) == json.dumps(b, default=float, sort_keys=True)
+def close(a, b, rtol=1e-6):
+    """Equal as stored up to `rtol` in every number (NaN equal to NaN): another machine's rounding passes
+    (the landing guidance's misses move by about 1e-11 m between two x86-64 machines)."""
+    if isinstance(a, dict):
+        return isinstance(b, dict) and a.keys() == b.keys() and all(close(a[k], b[k], rtol) for k in a)
+    if isinstance(a, list | tuple):
+        return isinstance(b, list | tuple) and len(a) == len(b) and \
+            all(close(x, y, rtol) for x, y in zip(a, b, strict=True))
+    numbers = all(isinstance(v, int | float) and not isinstance(v, bool) for v in (a, b))
+    if numbers:
+        return (math.isnan(a) and math.isnan(b)) or math.isclose(a, b, rel_tol=rtol, abs_tol=1e-9)
+    return a == b
 
 
 def merge(stored, results, algos):
     """`stored` with the rows of `results` (an evaluation of some tasks, conditions and `algos`) in place
     of its own: the analytic rows evaluated again must equal the stored ones (the same scenarios and
-    code), else the stored learned rows would be compared against another reference."""
+    code; `close`), else the stored learned rows would be compared against another reference. The
+    stored analytic rows are kept."""
     merged = dict(stored)
     for key, entry in results.items():
         if key not in stored:
@@ -272,8 +282,8 @@ def merge(stored, results, algos):
             continue
         old = stored[key]
         analytic = [name for name in entry["controllers"] if algo_of(name) is None]
-        changed = [name for name in analytic if not same(old["controllers"].get(name), entry["controllers"][name])]
-        if changed or not same(old["reference"], entry["reference"]):
+        changed = [name for name in analytic if not close(old["controllers"].get(name), entry["controllers"][name])]
+        if changed or not close(old["reference"], entry["reference"]):
             raise ValueError(f"{key}: the analytic rows {changed or [old['reference']['name']]} differ from the "
                              "stored ones; evaluate every controller again instead of updating")
         controllers = {name: rows for name, rows in old["controllers"].items() if algo_of(name) not in algos}

@@ -75,7 +75,7 @@ def test_quick_benchmark_runs_end_to_end(tmp_path):
     (tmp_path / "benchmark_trajectories.png").unlink()
     benchmark.main(["--baselines-only", "--update", "--out", str(tmp_path), "--env", "Parafoil9DOF-LandingZone-v0",
                     "--conditions", "nominal", "--episodes", "4"])
-    assert benchmark.same(json.loads((tmp_path / "benchmark.json").read_text()), data)
+    assert benchmark.close(json.loads((tmp_path / "benchmark.json").read_text()), data, rtol=0.0)
     assert not (tmp_path / "benchmark_trajectories.png").exists()
 
 
@@ -95,7 +95,10 @@ def test_an_update_replaces_only_the_evaluated_algorithms_rows():
     assert merged["controllers"]["ppo-seed0"] == [{"miss_m": 3.0}] and merged["controllers"]["sac-seed0"] == \
         [{"miss_m": 4.0}]
     assert merged["rl"] == {"ppo": {"iqm": 1.0}, "sac": {"iqm": 4.5}}
-    update["task|nominal"]["controllers"]["guidance"] = [{"miss_m": 1.0}]
+    update["task|nominal"]["controllers"]["guidance"] = [{"miss_m": 1.0 + 1e-12}]      # another machine's rounding
+    stored["task|nominal"]["controllers"]["guidance"] = [{"miss_m": 1.0}]
+    assert benchmark.merge(stored, update, ["sac"])["task|nominal"]["controllers"]["guidance"] == [{"miss_m": 1.0}]
+    update["task|nominal"]["controllers"]["guidance"] = [{"miss_m": 1.001}]
     with pytest.raises(ValueError, match="guidance"):
         benchmark.merge(stored, update, ["sac"])
 
