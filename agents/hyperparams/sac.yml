@@ -32,6 +32,6 @@ Parafoil9DOF-HeightLoss-v0:
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
-  # set by the session's compute, not by a plateau (docs/TRAINING.md)
-  n_timesteps: 600000
+  # at 0.6M every seed still rose; at 1.2M they gain 1-6 per 0.2M, inside PPO's plateau (docs/TRAINING.md)
+  n_timesteps: 1200000
   gamma: 0.99

@@ -33,7 +33,7 @@ hyperparameters:
   n_envs: 16
   n_eval_episodes: 16
   n_steps: 3
-  n_timesteps: 600000
+  n_timesteps: 1200000
   normalize:
     norm_obs: true
     norm_reward: false
@@ -46,5 +46,5 @@ hyperparameters:
   train_freq: 1
   train_on: benchmark
 n_envs: 16
-seed: 2
-timesteps: 600000
+seed: 3
+timesteps: 1200000
