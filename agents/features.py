@@ -9,9 +9,8 @@ Each feature is a function of one task's observation rows, read by name from its
 from __future__ import annotations
 
 import numpy as np
-from gymnasium import spaces
 
-from agents.vec_wrapper import PicklableVecEnvWrapper
+from agents.vec_wrapper import AppendingVecEnvWrapper, appended_box
 from parafoil_env.envs import task_for
 from parafoil_env.envs.schema import OBS_BOUND
 
@@ -68,13 +67,10 @@ class Features:
 
     def space(self, space):
         """`space` (a Box) with the features' entries appended, each within +/- OBS_BOUND."""
-        n = sum(FEATURES[name][2] for name in self.names)
-        bound = np.full(n, OBS_BOUND, dtype=np.float32)
-        return spaces.Box(np.concatenate([space.low, -bound]), np.concatenate([space.high, bound]),
-                          dtype=np.float32)
+        return appended_box(space, np.full(sum(FEATURES[name][2] for name in self.names), OBS_BOUND))
 
 
-class FeatureVecEnv(PicklableVecEnvWrapper):
+class FeatureVecEnv(AppendingVecEnvWrapper):
     """`FeatureVecEnv(venv, Features(env_id, names))`: the vector env with the features appended to
     its observations (terminal observations included)."""
 
@@ -82,11 +78,5 @@ class FeatureVecEnv(PicklableVecEnvWrapper):
         super().__init__(venv, observation_space=features.space(venv.observation_space))
         self.features = features
 
-    def reset(self):
-        return self.features(self.venv.reset())
-
-    def step_wait(self):
-        obs, rewards, dones, infos = self.venv.step_wait()
-        for i in np.flatnonzero(dones):
-            infos[i]["terminal_observation"] = self.features(infos[i]["terminal_observation"])[0]
-        return self.features(obs), rewards, dones, infos
+    def append(self, obs):
+        return self.features(obs)

@@ -9,10 +9,9 @@ an untrained agent (action about 0) flies the reference. Training wraps the SB3 
 from __future__ import annotations
 
 import numpy as np
-from gymnasium import spaces
 
 from agents.evaluation import REFERENCES, SB3Controller
-from agents.vec_wrapper import PicklableVecEnvWrapper
+from agents.vec_wrapper import AppendingVecEnvWrapper, appended_box
 from parafoil_env.envs import task_for
 
 
@@ -21,17 +20,11 @@ def reference_factory(env_id):
     return REFERENCES[task_for(env_id).name][1]
 
 
-def augmented_space(space):
-    """The observation space with the reference's action (2 entries in [-1, 1]) appended."""
-    return spaces.Box(np.concatenate([space.low, -np.ones(2, dtype=np.float32)]),
-                      np.concatenate([space.high, np.ones(2, dtype=np.float32)]), dtype=np.float32)
-
-
 def combine(reference_action, residual, scale):
     return np.clip(reference_action + scale * np.asarray(residual, dtype=np.float64), -1.0, 1.0).astype(np.float32)
 
 
-class ResidualVecEnv(PicklableVecEnvWrapper):
+class ResidualVecEnv(AppendingVecEnvWrapper):
     """`ResidualVecEnv(ParafoilSB3VecEnv(env_id, ...), scale)`: the reference acts, the agent
     adds `scale` times its action. The reference reads the engine (it is bound to `venv`) once
     per step, after the step, as it does when it flies alone. A terminal observation (the next
@@ -40,27 +33,20 @@ class ResidualVecEnv(PicklableVecEnvWrapper):
     def __init__(self, venv, scale):
         if not scale > 0:
             raise ValueError(f"residual scale must be positive, got {scale!r}")
-        super().__init__(venv, observation_space=augmented_space(venv.observation_space))
+        super().__init__(venv, observation_space=appended_box(venv.observation_space, np.ones(2)))
         self.reference = reference_factory(venv.env_id)(venv)
         self.scale = float(scale)
         self._reference_action = np.zeros((venv.num_envs, 2), dtype=np.float32)
 
-    def _augment(self, obs):
+    def append(self, obs):
         self._reference_action, _ = self.reference.predict(obs)
         return np.concatenate([obs, self._reference_action], axis=1).astype(np.float32)
 
-    def reset(self):
-        return self._augment(self.venv.reset())
+    def append_terminal(self, obs):
+        return np.concatenate([obs, np.zeros(2, dtype=np.float32)])
 
     def step_async(self, actions):
         self.venv.step_async(combine(self._reference_action, actions, self.scale))
-
-    def step_wait(self):
-        obs, rewards, dones, infos = self.venv.step_wait()
-        for i in np.flatnonzero(dones):
-            infos[i]["terminal_observation"] = np.concatenate([infos[i]["terminal_observation"],
-                                                               np.zeros(2, dtype=np.float32)])
-        return self._augment(obs), rewards, dones, infos
 
 
 class ResidualController:

@@ -1,9 +1,11 @@
-"""The base of the agents' SB3 vector-env wrappers: one that a checkpoint can pickle."""
+"""The base of the agents' SB3 vector-env wrappers: picklable by a checkpoint, appending observation entries."""
 
 from __future__ import annotations
 
 import inspect
 
+import numpy as np
+from gymnasium import spaces
 from stable_baselines3.common.vec_env import VecEnvWrapper
 
 
@@ -18,3 +20,30 @@ class PicklableVecEnvWrapper(VecEnvWrapper):
     def __setstate__(self, state):
         self.__dict__.update(state)
         self.class_attributes = dict(inspect.getmembers(self.__class__))
+
+
+def appended_box(space, bound):
+    """The Box `space` with len(bound) entries in [-bound, bound] appended."""
+    bound = np.asarray(bound, dtype=np.float32)
+    return spaces.Box(np.concatenate([space.low, -bound]), np.concatenate([space.high, bound]), dtype=np.float32)
+
+
+class AppendingVecEnvWrapper(PicklableVecEnvWrapper):
+    """A wrapper that appends entries to the observations: `append(obs)` maps a batch of the wrapped
+    env's observations to the longer ones, `append_terminal(obs)` one row's terminal observation (the
+    next episode has begun in that row; default: `append` on that row)."""
+
+    def append(self, obs):
+        raise NotImplementedError
+
+    def append_terminal(self, obs):
+        return self.append(obs[None])[0]
+
+    def reset(self):
+        return self.append(self.venv.reset())
+
+    def step_wait(self):
+        obs, rewards, dones, infos = self.venv.step_wait()
+        for i in np.flatnonzero(dones):
+            infos[i]["terminal_observation"] = self.append_terminal(infos[i]["terminal_observation"])
+        return self.append(obs), rewards, dones, infos

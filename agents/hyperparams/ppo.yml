@@ -36,3 +36,7 @@ Parafoil9DOF-LandingZone-v0:
   # at 4M steps two of five seeds still rose; 8M for every seed (docs/TRAINING.md)
   n_timesteps: 8000000
   gamma: 0.99
+  # the target as seen from the predicted touchdown point (agents/features.py) and the glide
+  # term x1 (default 0): no failed seed at 8M, 56-63 m on validation (docs/TRAINING.md)
+  features: [touchdown]
+  env_kwargs: {frame_skip: 5, reward_weights: {glide: 1.0}}
