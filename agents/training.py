@@ -25,7 +25,7 @@ import numpy as np
 import yaml
 
 RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_eval_episodes", "train_on",
-            "residual_scale", "features")
+            "residual_scale", "features", "action_rate_penalty")
 # "<algo>_residual": the algorithm as a residual on the task's reference controller (agents/hybrid.py)
 ALGOS = ("ppo", "sac", "ppo_residual")
 # "sb3": Stable-Baselines3 with torch (the default and the reference); "sbx": SBX, its JAX port by the
@@ -86,7 +86,7 @@ def load_hyperparams(algo, env_id, path=None):
     entry = dict(table[env_id])
     for key, kind in (("n_timesteps", (int, float)), ("n_envs", int), ("env_kwargs", dict), ("normalize", dict),
                       ("eval_freq", int), ("n_eval_episodes", int), ("train_on", str), ("residual_scale", float),
-                      ("features", list)):
+                      ("features", list), ("action_rate_penalty", (int, float))):
         if key in entry and not isinstance(entry[key], kind):
             raise ValueError(f"{path}: {env_id}.{key} must be {kind}, got {entry[key]!r}")
     return entry
@@ -106,9 +106,11 @@ def training_distribution(name):
     return json.loads(json.dumps(TRAINING_MIX))          # lists, as a YAML file would give them
 
 
-def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=None, features=()):
+def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=None, features=(),
+              action_rate_penalty=0.0):
     """The SB3 vector env of a run: the native env, then the residual hybrid's reference action and
-    the observation features (`agents.features`) appended to the observation, then the episode monitor."""
+    the observation features (`agents.features`) appended to the observation, the training-only
+    action-rate penalty (`agents.shaping`), then the episode monitor."""
     from stable_baselines3.common.vec_env import VecMonitor
 
     from agents.features import Features, FeatureVecEnv
@@ -122,6 +124,10 @@ def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=
         venv = ResidualVecEnv(venv, residual_scale)
     if features:
         venv = FeatureVecEnv(venv, Features(env_id, features))
+    if action_rate_penalty:
+        from agents.shaping import ActionRatePenalty
+
+        venv = ActionRatePenalty(venv, action_rate_penalty)
     return VecMonitor(venv, info_keywords=("is_success",) if "Heading" not in env_id else ())
 
 
@@ -257,7 +263,8 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
                                                     "n_envs": n_envs, "timesteps": total, "hyperparameters": entry}))
     set_random_seed(seed)
     features = entry.get("features", [])
-    venv = make_venv(env_id, n_envs, env_kwargs, seed, residual_scale=residual, features=features)
+    venv = make_venv(env_id, n_envs, env_kwargs, seed, residual_scale=residual, features=features,
+                     action_rate_penalty=entry.get("action_rate_penalty", 0.0))
     eval_venv = make_venv(env_id, min(n_eval, 8), env_kwargs, seed + EVAL_SEED_OFFSET,
                           reset_seed=seed + EVAL_SEED_OFFSET, residual_scale=residual, features=features)
     cls = algos[algo]

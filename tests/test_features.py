@@ -61,12 +61,13 @@ def test_an_agent_trained_with_features_is_evaluated_with_them(tmp_path):
 
 
 def test_a_residual_run_with_features_checkpoints_and_resumes_exactly(tmp_path):
-    """Both wrappers (the reference's action, the features) pickle with a checkpoint and resume exactly."""
+    """The wrappers (the reference's action, the features, the action-rate penalty) pickle with a
+    checkpoint and resume exactly."""
     import torch
     from stable_baselines3 import PPO
 
     short = {"n_envs": 2, "progress_bar": False,
-             "overrides": {"features": ["touchdown"], "n_steps": 64, "batch_size": 64}}
+             "overrides": {"features": ["touchdown"], "action_rate_penalty": 0.1, "n_steps": 64, "batch_size": 64}}
     full = train("ppo_residual", LANDING, timesteps=512, seed=2, output=tmp_path / "full", checkpoint_freq=256, **short)
     part = train("ppo_residual", LANDING, timesteps=512, seed=2, output=tmp_path / "part", checkpoint_freq=256, **short)
     resumed = train("ppo_residual", LANDING, timesteps=512, seed=2, output=tmp_path / "part", checkpoint_freq=10**6,

@@ -1,5 +1,6 @@
-# SAC hyperparameters per environment (rl-zoo3 style). Keys other than n_timesteps, n_envs,
-# env_kwargs, train_on, normalize, eval_freq and n_eval_episodes go to stable_baselines3.SAC (or sbx.SAC).
+# SAC hyperparameters per environment (rl-zoo3 style). Keys other than the run's own
+# (agents/training.py:RUN_KEYS: n_timesteps, n_envs, env_kwargs, normalize, eval_freq, n_eval_episodes,
+# train_on, residual_scale, features, action_rate_penalty) go to stable_baselines3.SAC (or sbx.SAC).
 # 16 envs, 4 gradient steps per vector step (one per 4 transitions), 3-step returns, 128 x 128,
 # learning rate 1e-3; the final runs train with `--backend sbx` (benchmarks/training_speed.py,
 # docs/TRAINING.md). Tried (heading, seed 0): one gradient step per 8 transitions without n-step
