@@ -1,11 +1,13 @@
 """Score training runs against each other (design ablations) on validation scenarios.
 
     python benchmarks/ablation.py --env Parafoil9DOF-Heading-v0 --runs runs/a runs/b [--episodes 50]
+    python benchmarks/ablation.py ... --metric brake_travel unsettled_steps   # and these columns' means
 
 Each run directory's final model (with its normalisation, and its `config.yml` for the algorithm)
 is scored with the benchmark's primary score (lower is better) in every condition, on the
 validation scenarios (`agents.benchmark.VALIDATION_SEED`, disjoint from the test scenarios), next to
-the task's analytic reference. Prints one markdown row per run: mean score per condition.
+the task's analytic reference. Prints one markdown row per run: mean score per condition, then the
+mean of each `--metric` column of the evaluation's rows (`agents.evaluation`) per condition.
 """
 
 import argparse
@@ -24,6 +26,7 @@ def main():
     parser.add_argument("--env", required=True)
     parser.add_argument("--runs", nargs="+", type=Path, required=True)
     parser.add_argument("--episodes", type=int, default=50)
+    parser.add_argument("--metric", nargs="+", default=[], help="columns of the evaluation rows, after the score")
     parser.add_argument("--conditions", nargs="+", default=list(CONDITIONS), choices=list(CONDITIONS))
     args = parser.parse_args()
     task = task_for(args.env).name
@@ -31,11 +34,14 @@ def main():
     for run in args.runs:
         algo = yaml.safe_load((run / "config.yml").read_text())["algo"]
         rows[str(run)] = controller_for(algo, args.env, run / "final_model.zip", run / "vecnormalize.pkl")
-    print(f"{PRIMARY[task]} (mean over {args.episodes} validation scenarios, seeds {VALIDATION_SEED}...)\n")
-    print("| controller | " + " | ".join(args.conditions) + " |\n|---|" + "---:|" * len(args.conditions))
+    columns = [PRIMARY[task], *args.metric]
+    header = " | ".join(f"{c} {m}" if args.metric else c for m in columns for c in args.conditions)
+    print(f"{', '.join(columns)}: mean over {args.episodes} validation scenarios (seeds {VALIDATION_SEED}...)\n")
+    print(f"| controller | {header} |\n|---|" + "---:|" * (len(columns) * len(args.conditions)))
     for name, make in rows.items():
-        cells = [np.mean(score(evaluate(args.env, make, c, args.episodes, VALIDATION_SEED), PRIMARY[task], task))
-                 for c in args.conditions]
+        evaluated = [evaluate(args.env, make, c, args.episodes, VALIDATION_SEED) for c in args.conditions]
+        cells = [np.mean(score(r, PRIMARY[task], task) if m == PRIMARY[task] else [row[m] for row in r])
+                 for m in columns for r in evaluated]
         print(f"| {name} | " + " | ".join(f"{v:.3g}" for v in cells) + " |", flush=True)
 
 
