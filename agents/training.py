@@ -107,10 +107,10 @@ def training_distribution(name):
 
 
 def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=None, features=(),
-              action_rate_penalty=0.0):
+              action_rate_penalty=None):
     """The SB3 vector env of a run: the native env, then the residual hybrid's reference action and
-    the observation features (`agents.features`) appended to the observation, the training-only
-    action-rate penalty (`agents.shaping`), then the episode monitor."""
+    the observation features (`agents.features`) appended to the observation, the action-rate penalty
+    (`agents.shaping`; none if None), then the episode monitor."""
     from stable_baselines3.common.vec_env import VecMonitor
 
     from agents.features import Features, FeatureVecEnv
@@ -124,7 +124,7 @@ def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=
         venv = ResidualVecEnv(venv, residual_scale)
     if features:
         venv = FeatureVecEnv(venv, Features(env_id, features))
-    if action_rate_penalty:
+    if action_rate_penalty is not None:
         from agents.shaping import ActionRatePenalty
 
         venv = ActionRatePenalty(venv, action_rate_penalty)
@@ -263,10 +263,14 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
                                                     "n_envs": n_envs, "timesteps": total, "hyperparameters": entry}))
     set_random_seed(seed)
     features = entry.get("features", [])
+    penalty = entry.get("action_rate_penalty")
     venv = make_venv(env_id, n_envs, env_kwargs, seed, residual_scale=residual, features=features,
-                     action_rate_penalty=entry.get("action_rate_penalty", 0.0))
+                     action_rate_penalty=penalty)
+    # training-only shaping: the evaluations score the task's reward, through the same chain of wrappers
+    # (SB3 copies the normalisation statistics along it), the penalty's at weight 0
     eval_venv = make_venv(env_id, min(n_eval, 8), env_kwargs, seed + EVAL_SEED_OFFSET,
-                          reset_seed=seed + EVAL_SEED_OFFSET, residual_scale=residual, features=features)
+                          reset_seed=seed + EVAL_SEED_OFFSET, residual_scale=residual, features=features,
+                          action_rate_penalty=None if penalty is None else 0.0)
     cls = algos[algo]
     if resume:
         paths = _paths(Path(resume).parent, int(CHECKPOINT.search(str(resume)).group(1)))

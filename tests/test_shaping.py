@@ -43,3 +43,16 @@ def test_a_bad_penalty_weight_is_refused():
     for weight in (-0.1, float("nan")):
         with pytest.raises(ValueError, match="action_rate_penalty"):
             ActionRatePenalty(_venv(), weight)
+
+
+def test_a_run_with_the_penalty_evaluates_through_the_same_wrappers_at_weight_0(tmp_path):
+    """The training env pays the penalty; the EvalCallback's env (the same wrappers, weight 0) does not."""
+    from agents.training import make_venv, train
+
+    run = train("ppo", "Parafoil9DOF-Heading-v0", timesteps=256, n_envs=2, output=tmp_path / "run", progress_bar=False,
+                overrides={"action_rate_penalty": 0.5, "n_steps": 64, "batch_size": 64, "eval_freq": 128,
+                           "n_eval_episodes": 1})
+    evaluations = np.load(run / "evaluations.npz")
+    assert evaluations["results"].shape == (2, 1)
+    venv = make_venv("Parafoil9DOF-Heading-v0", 2, {"frame_skip": 5}, 0, action_rate_penalty=0.0)
+    assert venv.venv.weight == 0.0
