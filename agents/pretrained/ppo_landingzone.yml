@@ -1,4 +1,5 @@
 algo: ppo
+backend: sb3
 env_id: Parafoil9DOF-LandingZone-v0
 hyperparameters:
   batch_size: 2048
@@ -19,6 +20,8 @@ hyperparameters:
       - 8.0
       - 10.0
     frame_skip: 5
+    reward_weights:
+      glide: 1.0
     turbulence_w20:
     - 0.0
     - 15.4
@@ -26,6 +29,8 @@ hyperparameters:
     - 0.0
     - 8.0
   eval_freq: 100000
+  features:
+  - touchdown
   gae_lambda: 0.95
   gamma: 0.99
   learning_rate: 0.0003
@@ -45,5 +50,5 @@ hyperparameters:
     - 64
   train_on: benchmark
 n_envs: 64
-seed: 4
+seed: 2
 timesteps: 8000000
