@@ -263,7 +263,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
                                                     "n_envs": n_envs, "timesteps": total, "hyperparameters": entry}))
     set_random_seed(seed)
     features = entry.get("features", [])
-    penalty = entry.get("action_rate_penalty")
+    penalty = entry.get("action_rate_penalty") or None              # 0: off
     venv = make_venv(env_id, n_envs, env_kwargs, seed, residual_scale=residual, features=features,
                      action_rate_penalty=penalty)
     # training-only shaping: the evaluations score the task's reward, through the same chain of wrappers
