@@ -25,14 +25,19 @@ Parafoil9DOF-Heading-v0: &defaults
   policy_kwargs: {net_arch: [128, 128]}
   eval_freq: 40000
   n_eval_episodes: 16
+  # heading only (0 below: off): the deterministic policy chattered between brake commands; 0.2 scores
+  # 10-10.5 deg in nominal on two seeds against 11.5-13.2 without (docs/TRAINING.md)
+  action_rate_penalty: 0.2
 
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
   n_timesteps: 600000
   gamma: 0.99
+  action_rate_penalty: 0
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
   # at 0.6M every seed still rose; at 1.2M they gain 1-6 per 0.2M, inside PPO's plateau (docs/TRAINING.md)
   n_timesteps: 1200000
   gamma: 0.99
+  action_rate_penalty: 0
