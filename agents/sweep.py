@@ -187,16 +187,17 @@ def parse(argv=None):
 
 
 def main(argv=None):
+    args = parse(argv)
+    if args.node_ip:
+        # without it Ray on Linux still advertises the interface address to its workers; read on import
+        os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
     import ray
 
-    args = parse(argv)
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
     init = {"address": args.address} if args.address else {"num_cpus": os.cpu_count(), "include_dashboard": False}
     if args.node_ip:
         init["_node_ip_address"] = args.node_ip
-        # without it Ray on Linux still advertises the interface address to its workers
-        os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
     ray.init(**init, log_to_driver=False)
     try:
         results = make_tuner(args, out).fit()

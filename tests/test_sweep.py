@@ -48,6 +48,18 @@ def attempts(run):
     return len((run / "attempts.txt").read_text().splitlines())
 
 
+def test_a_local_sweep_with_node_ip_keeps_its_trials_on_loopback(tmp_path):
+    """`--node-ip 127.0.0.1` without the environment variable set (runs before the cluster fixture starts)."""
+    env = {k: v for k, v in os.environ.items() if k != "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"}
+    command = [sys.executable, "-m", "agents.sweep", "--algos", "ppo", "--envs", HEADING, "--seeds", "0",
+               "--timesteps", "2000", "--node-ip", LOOPBACK, "--out", str(tmp_path)]
+    proc = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=600,
+                          env={**env, "PYTHONPATH": str(ROOT)})
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    rows = json.loads((tmp_path / "sweep.json").read_text())
+    assert [(r["status"], r["node_ip"]) for r in rows] == [("TERMINATED", LOOPBACK)]
+
+
 def test_matrix_sweep_writes_every_run_directory_and_metrics(cluster, tmp_path):
     from agents.benchmark import find_models
 
