@@ -171,11 +171,13 @@ def test_a_zero_residual_flies_the_reference_controller_exactly():
 
 
 def test_an_agents_episode_does_not_depend_on_the_batch_it_is_evaluated_in(tmp_path):
-    from agents.evaluation import SB3Controller
+    from agents.benchmark import controller_for
 
     run = train("ppo", "Parafoil9DOF-LandingZone-v0", 512, n_envs=4, output=tmp_path / "ppo", progress_bar=False,
                 overrides={"n_steps": 128, "batch_size": 256})
-    agent = SB3Controller("ppo", run / "final_model.zip", run / "vecnormalize.pkl")
+    # the file's landing agent sees the touchdown feature: the benchmark's controller adds it
+    agent = controller_for("ppo", "Parafoil9DOF-LandingZone-v0", run / "final_model.zip", run / "vecnormalize.pkl")
+    agent = agent(None)
     many = evaluate("Parafoil9DOF-LandingZone-v0", lambda env: agent, "strong", 70, 100_000)
     few = evaluate("Parafoil9DOF-LandingZone-v0", lambda env: agent, "strong", 3, 100_000)
     assert many[:3] == few and evaluate("Parafoil9DOF-LandingZone-v0", lambda env: agent, "strong", 70, 100_000) \
