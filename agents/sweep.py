@@ -195,7 +195,9 @@ def main(argv=None):
 
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
-    init = {"address": args.address} if args.address else {"num_cpus": os.cpu_count(), "include_dashboard": False}
+    # "local": a runtime of its own; ray.init()'s default joins any Ray instance already running on the machine
+    init = {"address": args.address} if args.address else {"address": "local", "num_cpus": os.cpu_count(),
+                                                           "include_dashboard": False}
     if args.node_ip:
         init["_node_ip_address"] = args.node_ip
     ray.init(**init, log_to_driver=False)

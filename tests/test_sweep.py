@@ -48,8 +48,9 @@ def attempts(run):
     return len((run / "attempts.txt").read_text().splitlines())
 
 
-def test_a_local_sweep_with_node_ip_keeps_its_trials_on_loopback(tmp_path):
-    """`--node-ip 127.0.0.1` without the environment variable set (runs before the cluster fixture starts)."""
+def test_a_local_sweep_starts_its_own_runtime_on_loopback(cluster, tmp_path):
+    """Without --address the sweep starts a runtime of its own even while another Ray instance runs here
+    (Ray's default would join it), and `--node-ip 127.0.0.1` keeps it on loopback without the variable set."""
     env = {k: v for k, v in os.environ.items() if k != "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"}
     command = [sys.executable, "-m", "agents.sweep", "--algos", "ppo", "--envs", HEADING, "--seeds", "0",
                "--timesteps", "2000", "--node-ip", LOOPBACK, "--out", str(tmp_path)]
