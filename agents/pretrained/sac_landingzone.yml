@@ -2,6 +2,7 @@ algo: sac
 backend: sbx
 env_id: Parafoil9DOF-LandingZone-v0
 hyperparameters:
+  action_rate_penalty: 0
   batch_size: 256
   buffer_size: 1000000
   env_kwargs:
@@ -33,7 +34,7 @@ hyperparameters:
   n_envs: 16
   n_eval_episodes: 16
   n_steps: 3
-  n_timesteps: 1200000
+  n_timesteps: 2000000
   normalize:
     norm_obs: true
     norm_reward: false
@@ -46,5 +47,5 @@ hyperparameters:
   train_freq: 1
   train_on: benchmark
 n_envs: 16
-seed: 3
-timesteps: 1200000
+seed: 1
+timesteps: 2000000
