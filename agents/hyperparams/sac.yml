@@ -37,8 +37,8 @@ Parafoil9DOF-HeightLoss-v0:
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
-  # at 0.6M every seed still rose, at 1.2M they gained 1-6 per 0.2M; two seeds continued to 2M missed by
-  # 15-36 % less on validation (docs/TRAINING.md)
+  # at 0.6M every seed still rose, at 1.2M they gained 1-6 per 0.2M; at 2M every seed is flat from about
+  # 1.2M and the benchmark's misses fell by about a quarter from 1.2M (docs/TRAINING.md)
   n_timesteps: 2000000
   gamma: 0.99
   action_rate_penalty: 0
