@@ -108,8 +108,14 @@ def algo_of(label):
     return head if head in ALGOS else None
 
 
-def find_models(runs, algo, env_id, seeds, pretrained):
-    """[(label, model zip, vecnormalize pkl)] of the trained agents to evaluate."""
+CHECKPOINTS = {"best": ("best_model.zip", "best_vecnormalize.pkl"), "final": ("final_model.zip", "vecnormalize.pkl")}
+
+
+def find_models(runs, algo, env_id, seeds, pretrained, checkpoint="validation", n_validation=50):
+    """[(label, model zip, vecnormalize pkl)] of the trained agents to evaluate: per run the
+    `checkpoint` ("best": EvalCallback's best, "final", or "validation": of the two, the one with
+    the better `validation_score` on `n_validation` scenarios); a run without the one asked for uses
+    the one it has."""
     if pretrained:
         base = pretrained_path(algo, env_id)
         return [(f"{algo}-pretrained", base.with_suffix(".zip"), base.with_suffix(".pkl"))] \
@@ -117,11 +123,36 @@ def find_models(runs, algo, env_id, seeds, pretrained):
     found = []
     for seed in seeds:
         run = Path(runs) / run_name(algo, env_id, seed)
-        for model, norm in (("best_model.zip", "best_vecnormalize.pkl"), ("final_model.zip", "vecnormalize.pkl")):
-            if (run / model).exists() and (run / norm).exists():
-                found.append((f"{algo}-seed{seed}", run / model, run / norm))
-                break
+        saved = [(run / model, run / norm) for model, norm in CHECKPOINTS.values()
+                 if (run / model).exists() and (run / norm).exists()]
+        if checkpoint in CHECKPOINTS:
+            saved = [m for m in saved if m[0].name == CHECKPOINTS[checkpoint][0]] or saved
+        if saved:
+            model, norm = min(saved, key=lambda m: validation_score(env_id, algo, *m, n_validation)) \
+                if len(saved) > 1 else saved[0]
+            found.append((f"{algo}-seed{seed}", model, norm))
     return found
+
+
+def validation_score(env_id, algo, model, norm, n_episodes, frame_skip=FRAME_SKIP):
+    """Mean primary score over every condition on the validation scenarios (seeds VALIDATION_SEED...,
+    disjoint from the test scenarios), cached in the run's validation.json under the checkpoint's
+    name, keyed by its files' SHA-256, the number of scenarios and the frame skip."""
+    import hashlib
+
+    cache_path = Path(model).with_name("validation.json")
+    cache = json.loads(cache_path.read_text()) if cache_path.exists() else {}
+    key = {"sha256": [hashlib.sha256(Path(f).read_bytes()).hexdigest() for f in (model, norm)],
+           "episodes": n_episodes, "validation_seed": VALIDATION_SEED, "frame_skip": frame_skip}
+    cached = cache.get(Path(model).name, {})
+    if {k: cached.get(k) for k in key} != key:
+        task = task_for(env_id).name
+        make = controller_for(algo, env_id, model, norm)
+        value = float(np.mean([score(evaluate(env_id, make, condition, n_episodes, VALIDATION_SEED, frame_skip),
+                                     PRIMARY[task], task) for condition in CONDITIONS]))
+        cache[Path(model).name] = cached = {**key, "score": value}
+        cache_path.write_text(json.dumps(cache, indent=1))
+    return cached["score"]
 
 
 def score(rows, key, task):
@@ -161,9 +192,9 @@ def table_row(name, rows, task):
 
 
 def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_skip=FRAME_SKIP, base_seed=BASE_SEED,
-              baselines_only=False, algos=ALGOS):
-    """Per-episode rows of every controller (the analytic ones and the `algos`) on the same scenarios
-    (seeds base_seed, base_seed + 1, ...)."""
+              baselines_only=False, algos=ALGOS, checkpoint="validation"):
+    """Per-episode rows of every controller (the analytic ones and the `algos`, each run's `checkpoint`
+    as `find_models` picks it) on the same scenarios (seeds base_seed, base_seed + 1, ...)."""
     results = {}
     for env_id in env_ids:
         task = task_for(env_id).name
@@ -176,8 +207,9 @@ def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_sk
             iqm, lo, hi = iqm_ci([ref])
             entry["reference"] = {"name": reference_name(env_id), "iqm": iqm, "ci95": [lo, hi]}
             for algo in () if baselines_only else algos:
-                per_seed, wins = [], []
-                for label, model, norm in find_models(runs, algo, env_id, seeds, pretrained):
+                per_seed, wins, files = [], [], {}
+                for label, model, norm in find_models(runs, algo, env_id, seeds, pretrained, checkpoint, n_episodes):
+                    files[label] = Path(model).name
                     rows = evaluate(env_id, controller_for(algo, env_id, model, norm), condition, n_episodes,
                                     base_seed, frame_skip)
                     entry["controllers"][label] = rows
@@ -189,7 +221,8 @@ def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_sk
                     pooled_rows = [r for lab, rows in entry["controllers"].items() if algo_of(lab) == algo
                                    for r in rows]
                     entry["rl"][algo] = {"iqm": iqm, "ci95": [lo, hi], "p_beats_reference": float(np.mean(wins)),
-                                         "seeds": len(per_seed), "pooled": table_row(algo, pooled_rows, task)[1]}
+                                         "seeds": len(per_seed), "pooled": table_row(algo, pooled_rows, task)[1],
+                                         "checkpoints": files}
     return results
 
 
@@ -216,6 +249,9 @@ def markdown(results, n_episodes, base_seed=BASE_SEED):
             lines.append(f"| **{algo.upper()} IQM ({rl['seeds']} seeds)**: {PRIMARY[task]} {rl['iqm']:.3g} "
                          f"[{rl['ci95'][0]:.3g}, {rl['ci95'][1]:.3g}], P(beat {reference_name(env_id)}) = "
                          f"{rl['p_beats_reference']:.2f} |" + " |" * len(cols))
+        chosen = {label: name for rl in entry["rl"].values() for label, name in rl.get("checkpoints", {}).items()}
+        if chosen:
+            lines.append("\nCheckpoints: " + ", ".join(f"{label} {name}" for label, name in chosen.items()) + "\n")
     return "\n".join(lines) + "\n"
 
 
@@ -298,7 +334,7 @@ def merge(stored, results, algos):
 
 
 def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_SKIP, base_seed=BASE_SEED,
-                      baselines_only=False):
+                      baselines_only=False, checkpoint="validation", n_validation=50):
     """Ground tracks (and heading for the heading task) of every controller on scenario 0."""
     import matplotlib.pyplot as plt
 
@@ -306,7 +342,8 @@ def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_S
     for ax, env_id in zip(axes[0], env_ids, strict=True):
         makers = dict(analytic_controllers(env_id))
         for algo in () if baselines_only else ALGOS:
-            for label, model, norm in find_models(runs, algo, env_id, seeds, pretrained)[:1]:
+            for label, model, norm in find_models(runs, algo, env_id, seeds, pretrained, checkpoint,
+                                                         n_validation)[:1]:
                 makers[label] = controller_for(algo, env_id, model, norm)
         for name, make in makers.items():
             env = make_eval_env(env_id, 1, "nominal", frame_skip)
@@ -336,29 +373,19 @@ def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_S
     plt.close(fig)
 
 
-def validation_scores(env_id, models, algo, n_episodes, frame_skip=FRAME_SKIP):
-    """{label: mean primary score over every condition} on the validation scenarios."""
-    task = task_for(env_id).name
-    return {label: float(np.mean([score(evaluate(env_id, controller_for(algo, env_id, model, norm), condition,
-                                                 n_episodes, VALIDATION_SEED, frame_skip), PRIMARY[task], task)
-                                  for condition in CONDITIONS]))
-            for label, model, norm in models}
-
-
-def export_pretrained(env_ids, runs, seeds, n_episodes, algos=ALGOS):
-    """Copy the training seed with the best validation score (primary score, mean over the
-    conditions, scenarios VALIDATION_SEED... disjoint from the test scenarios) per task and
-    algorithm to agents/pretrained/, with its config (<name>.yml) and why (<name>.txt)."""
+def export_pretrained(env_ids, runs, seeds, n_episodes, algos=ALGOS, checkpoint="validation"):
+    """Copy the training seed with the best `validation_score` per task and algorithm to
+    agents/pretrained/, with its config (<name>.yml) and why (<name>.txt)."""
     import shutil
 
     dest = Path(__file__).parent / "pretrained"
     dest.mkdir(exist_ok=True)
     for env_id in env_ids:
         for algo in algos:
-            models = find_models(runs, algo, env_id, seeds, False)
+            models = find_models(runs, algo, env_id, seeds, False, checkpoint, n_episodes)
             if not models:
                 continue
-            scores = validation_scores(env_id, models, algo, n_episodes)
+            scores = {label: validation_score(env_id, algo, model, norm, n_episodes) for label, model, norm in models}
             best = min(models, key=lambda m: scores[m[0]])
             base = pretrained_path(algo, env_id)
             shutil.copy(best[1], base.with_suffix(".zip"))
@@ -386,6 +413,9 @@ def main(argv=None):
                         help=f"first scenario seed (default {BASE_SEED}; another value gives unseen scenarios)")
     parser.add_argument("--baselines-only", action="store_true", help="only the analytic controllers (no RL)")
     parser.add_argument("--algos", nargs="+", default=list(ALGOS), choices=ALGOS, help="learned controllers")
+    parser.add_argument("--checkpoint", default="validation", choices=["validation", *CHECKPOINTS],
+                        help="each run's model: the better of best and final on the validation scenarios (default), "
+                             "EvalCallback's best, or the final one")
     parser.add_argument("--update", action="store_true",
                         help="replace only the evaluated rows (--env x --conditions x --algos) in --out/benchmark.json "
                              "(benchmark_trajectories.png is left as it is)")
@@ -406,7 +436,8 @@ def main(argv=None):
                 train(algo, env_id, steps, 0, None, None, f"{args.runs}/{run_name(algo, env_id, 0)}",
                       progress_bar=False, checkpoint_freq=10**9)
     results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained,
-                        base_seed=args.base_seed, baselines_only=args.baselines_only, algos=args.algos)
+                        base_seed=args.base_seed, baselines_only=args.baselines_only, algos=args.algos,
+                        checkpoint=args.checkpoint)
     note = ""
     if args.update and (args.out / "benchmark.json").exists():
         evaluated = [] if args.baselines_only else args.algos
@@ -428,9 +459,10 @@ def main(argv=None):
                                            f"{time.time() - started:.0f} s{note}.\n" + times)
     if not args.update:          # the figure shows every task and algorithm; an update evaluates some
         trajectory_figure(args.env, args.runs, args.seeds, args.pretrained, args.out / "benchmark_trajectories.png",
-                          base_seed=args.base_seed, baselines_only=args.baselines_only)
+                          base_seed=args.base_seed, baselines_only=args.baselines_only, checkpoint=args.checkpoint,
+                          n_validation=args.episodes)
     if args.export_pretrained and not args.quick:
-        export_pretrained(args.env, args.runs, args.seeds, args.episodes, args.algos)
+        export_pretrained(args.env, args.runs, args.seeds, args.episodes, args.algos, args.checkpoint)
     print(table)
     if not args.baselines_only:
         print(headline(results))

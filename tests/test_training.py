@@ -4,6 +4,7 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -77,6 +78,36 @@ def test_quick_benchmark_runs_end_to_end(tmp_path):
                     "--conditions", "nominal", "--episodes", "4"])
     assert benchmark.close(json.loads((tmp_path / "benchmark.json").read_text()), data, rtol=0.0)
     assert not (tmp_path / "benchmark_trajectories.png").exists()
+
+
+def test_each_runs_checkpoint_is_chosen_on_the_validation_scenarios(tmp_path, monkeypatch):
+    env_id = "Parafoil9DOF-Heading-v0"
+    run = tmp_path / benchmark.run_name("sac", env_id, 0)
+    run.mkdir()
+    for name in ("best_model.zip", "best_vecnormalize.pkl", "final_model.zip", "vecnormalize.pkl"):
+        (run / name).write_text(name)
+    excess, calls = {"best_model.zip": 2.0, "final_model.zip": 1.0}, []
+
+    def fake_evaluate(env_id, make, condition, n_episodes, base_seed, frame_skip):
+        calls.append(base_seed)
+        return [{"heading_excess_deg": excess[make]}] * n_episodes
+
+    monkeypatch.setattr(benchmark, "controller_for", lambda algo, env_id, model, norm: Path(model).name)
+    monkeypatch.setattr(benchmark, "evaluate", fake_evaluate)
+
+    def chosen(checkpoint="validation"):
+        return [Path(m).name for _, m, _ in benchmark.find_models(tmp_path, "sac", env_id, [0], False, checkpoint, 3)]
+
+    n_conditions = len(benchmark.CONDITIONS)
+    assert chosen() == ["final_model.zip"] and calls == [benchmark.VALIDATION_SEED] * 2 * n_conditions
+    assert chosen() == ["final_model.zip"] and len(calls) == 2 * n_conditions      # cached in validation.json
+    excess["best_model.zip"] = 0.5
+    (run / "best_model.zip").write_text("trained again")
+    assert chosen() == ["best_model.zip"] and len(calls) == 3 * n_conditions      # a changed file: evaluated again
+    assert chosen("final") == ["final_model.zip"] and chosen("best") == ["best_model.zip"]
+    assert len(calls) == 3 * n_conditions
+    (run / "best_model.zip").unlink()
+    assert chosen("best") == ["final_model.zip"]                                   # the one the run has
 
 
 def test_an_update_replaces_only_the_evaluated_algorithms_rows():
