@@ -249,9 +249,10 @@ def markdown(results, n_episodes, base_seed=BASE_SEED):
             lines.append(f"| **{algo.upper()} IQM ({rl['seeds']} seeds)**: {PRIMARY[task]} {rl['iqm']:.3g} "
                          f"[{rl['ci95'][0]:.3g}, {rl['ci95'][1]:.3g}], P(beat {reference_name(env_id)}) = "
                          f"{rl['p_beats_reference']:.2f} |" + " |" * len(cols))
-        chosen = {label: name for rl in entry["rl"].values() for label, name in rl.get("checkpoints", {}).items()}
-        if chosen:
-            lines.append("\nCheckpoints: " + ", ".join(f"{label} {name}" for label, name in chosen.items()) + "\n")
+        if entry["rl"]:        # rows stored before the choice on validation used the EvalCallback's best
+            lines.append("\nCheckpoints: " + "; ".join(
+                ", ".join(f"{label} {name}" for label, name in rl["checkpoints"].items()) if "checkpoints" in rl
+                else f"{algo} best_model.zip" for algo, rl in entry["rl"].items()) + "\n")
     return "\n".join(lines) + "\n"
 
 
