@@ -7,7 +7,9 @@
 # returns (plateau near -400, 3-step returns near -290), 5-step returns, 256 x 256 at 3e-4 with
 # tau 0.005, 8 envs.
 Parafoil9DOF-Heading-v0: &defaults
-  n_timesteps: 500000
+  # heading: at 0.5M the seeds' mean still rose; at 1M seeds 0, 1, 3 are flat from about 0.6M, 2 and 4 gain
+  # 5-15 per 0.2M at the end (docs/TRAINING.md)
+  n_timesteps: 1000000
   n_envs: 16
   policy: MlpPolicy
   train_on: benchmark
