@@ -47,5 +47,5 @@ hyperparameters:
   train_freq: 1
   train_on: benchmark
 n_envs: 16
-seed: 1
+seed: 3
 timesteps: 2000000
