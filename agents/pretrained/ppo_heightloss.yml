@@ -1,4 +1,5 @@
 algo: ppo
+backend: sb3
 env_id: Parafoil9DOF-HeightLoss-v0
 hyperparameters:
   batch_size: 2048
@@ -47,5 +48,5 @@ hyperparameters:
     - 64
   train_on: benchmark
 n_envs: 64
-seed: 0
+seed: 3
 timesteps: 2000000

@@ -50,5 +50,5 @@ hyperparameters:
     - 64
   train_on: benchmark
 n_envs: 64
-seed: 2
+seed: 3
 timesteps: 8000000
