@@ -1,4 +1,5 @@
 algo: ppo_residual
+backend: sb3
 env_id: Parafoil9DOF-Heading-v0
 hyperparameters:
   batch_size: 2048

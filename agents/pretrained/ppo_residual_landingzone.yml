@@ -1,4 +1,5 @@
 algo: ppo_residual
+backend: sb3
 env_id: Parafoil9DOF-LandingZone-v0
 hyperparameters:
   batch_size: 2048
@@ -46,5 +47,5 @@ hyperparameters:
   residual_scale: 0.3
   train_on: benchmark
 n_envs: 64
-seed: 3
+seed: 2
 timesteps: 500000
