@@ -2,6 +2,7 @@ algo: sac
 backend: sbx
 env_id: Parafoil9DOF-HeightLoss-v0
 hyperparameters:
+  action_rate_penalty: 0
   batch_size: 256
   buffer_size: 1000000
   env_kwargs:
@@ -46,5 +47,5 @@ hyperparameters:
   train_freq: 1
   train_on: benchmark
 n_envs: 16
-seed: 2
+seed: 0
 timesteps: 600000
