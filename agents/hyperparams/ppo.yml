@@ -26,7 +26,8 @@ Parafoil9DOF-Heading-v0: &defaults
 
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
-  n_timesteps: 2000000
+  # at 2M two of five seeds still rose by 240-253 per 0.4M; 4M for every seed (docs/TRAINING.md)
+  n_timesteps: 4000000
   gamma: 0.99
   # the 'outside' term x5 (default 1): better on validation scenarios in every condition but
   # wind+turbulence (a tie), docs/TRAINING.md
