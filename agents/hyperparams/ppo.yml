@@ -26,7 +26,8 @@ Parafoil9DOF-Heading-v0: &defaults
 
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
-  # at 2M two of five seeds still rose by 240-253 per 0.4M; 4M for every seed (docs/TRAINING.md)
+  # at 2M no seed was flat (the three that looked flat rose again later); at 4M four of five are flat
+  # from about 2.8M, seed 1 still rises (docs/TRAINING.md)
   n_timesteps: 4000000
   gamma: 0.99
   # the 'outside' term x5 (default 1): better on validation scenarios in every condition but
