@@ -33,7 +33,7 @@ from agents.evaluation import (
     make_eval_env,
 )
 from agents.features import Features
-from agents.hybrid import ResidualController
+from agents.hybrid import ResidualController, YawRateController
 from agents.training import ALGOS, run_name
 from baselines.landing import PrecisionLandingPolicy
 from baselines.policies import LandingPolicy, NDIHeadingPolicy, OrbitPolicy
@@ -92,14 +92,23 @@ def training_hyperparameters(model_path):
 
 def controller_for(algo, env_id, model, norm):
     """env -> controller for a trained agent, with the observation features it was trained on (a
-    residual hybrid flies on its reference)."""
+    residual hybrid flies on its reference, a yaw-rate hybrid through NDI's inner loop)."""
     hyperparameters = training_hyperparameters(model)
     features = Features(env_id, hyperparameters.get("features", ()))
     if algo.endswith("_residual"):
         scale = float(hyperparameters["residual_scale"])
         return lambda env: ResidualController(env, algo, model, norm, scale, env_id, features)
+    if algo.endswith("_yawrate"):
+        yaw_rate_max = math.radians(hyperparameters["yaw_rate_max_deg"])
+        return lambda env: YawRateController(env, algo, model, norm, yaw_rate_max, features)
     agent = SB3Controller(algo, model, norm, features)
     return lambda env: agent
+
+
+def algo_label(algo):
+    """A table's name of a learned algorithm ('ppo_yawrate' -> 'PPO yaw-rate')."""
+    base, _, hybrid = algo.partition("_")
+    return base.upper() + {"": "", "residual": " residual", "yawrate": " yaw-rate"}[hybrid]
 
 
 def algo_of(label):
@@ -271,7 +280,7 @@ def headline(results):
     primary score, with the verdict against the reference (and CEP50 / CEP90 for landing)."""
     algos = [a for a in ALGOS if any(a in e["rl"] for e in results.values())]
     lines = ["| task | condition | score (lower is better) | reference | "
-             + " | ".join(a.upper().replace("_RESIDUAL", " residual") for a in algos) + " |",
+             + " | ".join(algo_label(a) for a in algos) + " |",
              "|---|---|---|---|" + "---|" * len(algos)]
     for key, entry in results.items():
         env_id, condition = key.split("|")
@@ -433,7 +442,7 @@ def main(argv=None):
         args.seeds = [0]
         args.episodes = min(args.episodes, 4)
         for env_id in args.env:
-            for algo, steps in (("ppo", 4096), ("sac", 600), ("ppo_residual", 4096)):
+            for algo, steps in (("ppo", 4096), ("sac", 600), ("ppo_residual", 4096), ("ppo_yawrate", 4096)):
                 train(algo, env_id, steps, 0, None, None, f"{args.runs}/{run_name(algo, env_id, 0)}",
                       progress_bar=False, checkpoint_freq=10**9)
     results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained,

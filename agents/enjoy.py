@@ -22,7 +22,7 @@ from parafoil_env.envs import ENV_IDS
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--algo", choices=[a for a in ALGOS if not a.endswith("_residual")], required=True)
+    parser.add_argument("--algo", choices=ALGOS, required=True)
     parser.add_argument("--env", default="Parafoil9DOF-Heading-v0", choices=list(ENV_IDS.values()))
     parser.add_argument("--model", help="model .zip (default: agents/pretrained/<algo>_<task>.zip)")
     parser.add_argument("--vecnormalize", help="its VecNormalize .pkl (default: next to the model)")
@@ -38,8 +38,9 @@ def main(argv=None):
         norm = model.with_suffix(".pkl")
     if not model.exists():
         parser.error(f"no model at {model}; train one with python train.py --algo {args.algo} --env {args.env}")
-    agent = controller_for(args.algo, args.env, model, norm)(None)     # with its training run's features
     env = gym.make(args.env, render_mode="rgb_array", frame_skip=FRAME_SKIP)
+    # with its training run's features; a hybrid's analytic part bound to the env
+    agent = controller_for(args.algo, args.env, model, norm)(env)
     if args.out.suffix == ".mp4":
         env = gym.wrappers.RecordVideo(env, str(args.out.parent), name_prefix=args.out.stem, disable_logger=True,
                                        episode_trigger=lambda k: True)

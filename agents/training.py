@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import pickle
 import random
@@ -25,9 +26,12 @@ import numpy as np
 import yaml
 
 RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_eval_episodes", "train_on",
-            "residual_scale", "features", "action_rate_penalty")
-# "<algo>_residual": the algorithm as a residual on the task's reference controller (agents/hybrid.py)
-ALGOS = ("ppo", "sac", "ppo_residual")
+            "residual_scale", "yaw_rate_max_deg", "features", "action_rate_penalty")
+# "<algo>_residual": the algorithm as a residual on the task's reference controller; "<algo>_yawrate": the
+# algorithm as the outer loop of NDI, commanding a yaw rate to its inner loop (agents/hybrid.py)
+ALGOS = ("ppo", "sac", "ppo_residual", "ppo_yawrate")
+# each hybrid's hyperparameter (a hybrid algorithm needs its own and no other)
+HYBRID_KEYS = {"_residual": "residual_scale", "_yawrate": "yaw_rate_max_deg"}
 # "sb3": Stable-Baselines3 with torch (the default and the reference); "sbx": SBX, its JAX port by the
 # same authors (same API, `pip install -e ".[sbx]"`; twice SB3's gradient steps/s for SAC here, docs/TRAINING.md)
 BACKENDS = ("sb3", "sbx")
@@ -49,7 +53,7 @@ def algorithms(backend="sb3"):
     else:
         raise ValueError(f"unknown backend {backend!r}; choose from {BACKENDS}")
     classes = {"ppo": PPO, "sac": SAC}
-    return {name: classes[name.removesuffix("_residual")] for name in ALGOS}
+    return {name: classes[name.split("_")[0]] for name in ALGOS}
 
 
 def backend_of(model_path):
@@ -86,7 +90,7 @@ def load_hyperparams(algo, env_id, path=None):
     entry = dict(table[env_id])
     for key, kind in (("n_timesteps", (int, float)), ("n_envs", int), ("env_kwargs", dict), ("normalize", dict),
                       ("eval_freq", int), ("n_eval_episodes", int), ("train_on", str), ("residual_scale", float),
-                      ("features", list), ("action_rate_penalty", (int, float))):
+                      ("yaw_rate_max_deg", (int, float)), ("features", list), ("action_rate_penalty", (int, float))):
         if key in entry and not isinstance(entry[key], kind):
             raise ValueError(f"{path}: {env_id}.{key} must be {kind}, got {entry[key]!r}")
     return entry
@@ -106,11 +110,12 @@ def training_distribution(name):
     return json.loads(json.dumps(TRAINING_MIX))          # lists, as a YAML file would give them
 
 
-def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=None, features=(),
-              action_rate_penalty=None):
-    """The SB3 vector env of a run: the native env, then the residual hybrid's reference action and
-    the observation features (`agents.features`) appended to the observation, the action-rate penalty
-    (`agents.shaping`; none if None), then the episode monitor."""
+def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=None, yaw_rate_max=None,
+              features=(), action_rate_penalty=None):
+    """The SB3 vector env of a run: the native env, then the residual hybrid's reference action (or the
+    yaw-rate hybrid's inner loop, `yaw_rate_max` rad/s) and the observation features (`agents.features`)
+    appended to the observation, the action-rate penalty (`agents.shaping`; none if None), then the
+    episode monitor."""
     from stable_baselines3.common.vec_env import VecMonitor
 
     from agents.features import Features, FeatureVecEnv
@@ -122,6 +127,10 @@ def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=
         from agents.hybrid import ResidualVecEnv
 
         venv = ResidualVecEnv(venv, residual_scale)
+    if yaw_rate_max is not None:
+        from agents.hybrid import YawRateVecEnv
+
+        venv = YawRateVecEnv(venv, yaw_rate_max)
     if features:
         venv = FeatureVecEnv(venv, Features(env_id, features))
     if action_rate_penalty is not None:
@@ -245,9 +254,11 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     if algo not in algos:
         raise ValueError(f"unknown algorithm {algo!r}; choose from {sorted(algos)}")
     entry = {**load_hyperparams(algo, env_id, hyperparams), **(overrides or {})}
+    for suffix, key in HYBRID_KEYS.items():
+        if (key in entry) != algo.endswith(suffix):
+            raise ValueError(f"{algo}: {key} belongs to the *{suffix} algorithms (and they need it)")
     residual = entry.get("residual_scale")
-    if (residual is not None) != algo.endswith("_residual"):
-        raise ValueError(f"{algo}: residual_scale belongs to the *_residual algorithms (and they need it)")
+    yaw_rate_max = math.radians(entry["yaw_rate_max_deg"]) if "yaw_rate_max_deg" in entry else None
     total = int(timesteps if timesteps is not None else entry.get("n_timesteps", 100_000))
     n_envs = int(n_envs if n_envs is not None else entry.get("n_envs", 1))
     env_kwargs = {**training_distribution(entry.get("train_on")), **entry.get("env_kwargs", {}), **(env_kwargs or {})}
@@ -264,12 +275,12 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     set_random_seed(seed)
     features = entry.get("features", [])
     penalty = entry.get("action_rate_penalty") or None              # 0: off
-    venv = make_venv(env_id, n_envs, env_kwargs, seed, residual_scale=residual, features=features,
-                     action_rate_penalty=penalty)
+    hybrid = {"residual_scale": residual, "yaw_rate_max": yaw_rate_max}
+    venv = make_venv(env_id, n_envs, env_kwargs, seed, features=features, action_rate_penalty=penalty, **hybrid)
     # training-only shaping: the evaluations score the task's reward, through the same chain of wrappers
     # (SB3 copies the normalisation statistics along it), the penalty's at weight 0
     eval_venv = make_venv(env_id, min(n_eval, 8), env_kwargs, seed + EVAL_SEED_OFFSET,
-                          reset_seed=seed + EVAL_SEED_OFFSET, residual_scale=residual, features=features,
+                          reset_seed=seed + EVAL_SEED_OFFSET, features=features, **hybrid,
                           action_rate_penalty=None if penalty is None else 0.0)
     cls = algos[algo]
     if resume:

@@ -90,6 +90,23 @@ class NDIHeadingPolicy(EnginePolicy):
         return 0.0, ctl.command(e.sim.X[i], psi_cmd=e.task_var("command_rad")[i], wind=self.inversion_wind(i))
 
 
+class YawRateInnerLoop(EnginePolicy):
+    """NDI's inner loop alone (Eqs. 22-24) for an outer controller that commands the symmetric brake
+    and a yaw rate: set `commands[i] = (delta_s, r_cmd)` (r_cmd in rad/s, capped by the variant's
+    yaw-rate limit), then `predict` gives the actions. The inversion uses the symmetric brake's
+    actual position (the actuator is rate limited), as it does the asymmetric one's."""
+
+    def __init__(self, env, variant="best", wind="estimated"):
+        super().__init__(env, variant, wind)
+        self.commands = np.zeros((self.engine.n, 2))
+
+    def controls(self, i, ctl):
+        sim = self.engine.sim
+        delta_s, r_cmd = self.commands[i]
+        ctl.delta_s = sim.B[i, 0]
+        return delta_s, ctl.command(sim.X[i], r_cmd=r_cmd, wind=self.inversion_wind(i))
+
+
 def orbit_heading(x, centre, radius, gain):
     """Vector-field circle following (clockwise, right turns): the direction that points at
     the centre from far away and along the circle on it (a heading, or a ground course)."""

@@ -59,16 +59,17 @@ def test_quick_benchmark_runs_end_to_end(tmp_path):
     results = benchmark.main(["--quick", "--out", str(tmp_path), "--env", "Parafoil9DOF-LandingZone-v0",
                               "--conditions", "nominal"])
     entry = results["Parafoil9DOF-LandingZone-v0|nominal"]
-    assert {"random", "precision guidance + NDI", "ppo-seed0", "sac-seed0", "ppo_residual-seed0"} \
+    assert {"random", "precision guidance + NDI", "ppo-seed0", "sac-seed0", "ppo_residual-seed0",
+            "ppo_yawrate-seed0"} \
         <= set(entry["controllers"])
-    assert set(entry["rl"]) == {"ppo", "sac", "ppo_residual"}
+    assert set(entry["rl"]) == {"ppo", "sac", "ppo_residual", "ppo_yawrate"}
     data = json.loads((tmp_path / "benchmark.json").read_text())
     miss = [r["miss_m"] for r in data["Parafoil9DOF-LandingZone-v0|nominal"]["controllers"]["random"]]
     assert len(miss) == 4 and np.isfinite(miss).all()
     assert (tmp_path / "benchmark.md").exists() and (tmp_path / "learning_curves.png").exists()
     record = json.loads((tmp_path / "training_runs.json").read_text())
     assert sorted((e["algo"], e["timesteps"]) for e in record.values()) == \
-        [("ppo", 4096), ("ppo_residual", 4096), ("sac", 600)]
+        [("ppo", 4096), ("ppo_residual", 4096), ("ppo_yawrate", 4096), ("sac", 600)]
     assert all(e["train_time"].endswith("steps") and e["env_id"] == "Parafoil9DOF-LandingZone-v0"
                for e in record.values())
     assert "| SAC | landingzone | 0 | 600 |" in (tmp_path / "benchmark.md").read_text()
@@ -135,14 +136,15 @@ def test_an_update_replaces_only_the_evaluated_algorithms_rows():
 
 
 def test_enjoy_renders_a_rollout(tmp_path):
-    from agents import enjoy
-
-    run = train("ppo", timesteps=256, n_envs=2, output=tmp_path / "ppo", progress_bar=False)
-    enjoy.main(["--algo", "ppo", "--model", str(run / "final_model.zip"), "--out", str(tmp_path / "r.png")])
     from PIL import Image
 
-    image = np.asarray(Image.open(tmp_path / "r.png"))
-    assert image.ndim == 3 and image.std() > 0
+    from agents import enjoy
+
+    for algo in ("ppo", "ppo_yawrate"):             # a hybrid flies with its analytic part bound to the env
+        run = train(algo, timesteps=256, n_envs=2, output=tmp_path / algo, progress_bar=False)
+        enjoy.main(["--algo", algo, "--model", str(run / "final_model.zip"), "--out", str(tmp_path / f"{algo}.png")])
+        image = np.asarray(Image.open(tmp_path / f"{algo}.png"))
+        assert image.ndim == 3 and image.std() > 0
 
 
 def test_ctrl_c_saves_a_checkpoint_and_returns(tmp_path, monkeypatch):
@@ -199,6 +201,29 @@ def test_a_zero_residual_flies_the_reference_controller_exactly():
         np.testing.assert_array_equal(r1, r2)
     with pytest.raises(ValueError, match="residual"):
         train("ppo", timesteps=64, overrides={"residual_scale": 0.3}, progress_bar=False)
+
+
+def test_the_yaw_rate_hybrid_flies_the_commanded_yaw_rate_through_ndis_inner_loop():
+    from agents.hybrid import YawRateVecEnv
+    from parafoil_env.envs.sb3 import ParafoilSB3VecEnv
+
+    commands = np.array([[-1.0, 0.5], [-1.0, -0.8], [1.0, 0.3]])       # (delta_s as the env's, r_cmd / 15 deg/s)
+    heavy = {"domain_randomization": {"payload_mass": (160.0, 160.0), "lift_scale": (0.95, 0.95)}}
+    for plant in ({}, heavy):             # the inversion keeps the nominal model: the rate loop absorbs the mismatch
+        hybrid = YawRateVecEnv(ParafoilSB3VecEnv("Parafoil9DOF-Heading-v0", num_envs=3, frame_skip=5, **plant),
+                               math.radians(15.0))
+        hybrid.seed(5)
+        hybrid.reset()
+        for _ in range(150):                                               # 15 s
+            hybrid.step(commands)
+        sim = hybrid.venv.engine.sim
+        np.testing.assert_allclose(np.degrees(sim.X[:, 14]), 15.0 * commands[:, 1], rtol=0.02)
+        np.testing.assert_array_equal(sim.B[:, 0], [0.0, 0.0, 1.0])
+        assert np.all(np.sign(sim.B[:, 1]) == np.sign(commands[:, 1]))    # right brake for a right turn
+    with pytest.raises(ValueError, match="yaw_rate_max_deg"):
+        train("ppo", timesteps=64, overrides={"yaw_rate_max_deg": 15.0}, progress_bar=False)
+    with pytest.raises(ValueError, match="positive"):
+        YawRateVecEnv(ParafoilSB3VecEnv("Parafoil9DOF-Heading-v0", num_envs=1), 0.0)
 
 
 def test_an_agents_episode_does_not_depend_on_the_batch_it_is_evaluated_in(tmp_path):

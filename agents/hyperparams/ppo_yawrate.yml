@@ -1,0 +1,36 @@
+# PPO as the outer loop of NDI (agents/hybrid.py): the agent commands the symmetric brake and a yaw
+# rate, its second action times yaw_rate_max_deg (deg/s; the canopy's full-brake steady turn is 15.2
+# deg/s, docs/BIFURCATION.md, and NDI (best) caps its command at 15), and NDI's inner loop gives the
+# asymmetric brake. Otherwise the settings of ppo.yml, its rewards and features included.
+Parafoil9DOF-Heading-v0: &defaults
+  n_timesteps: 1500000
+  n_envs: 64
+  policy: MlpPolicy
+  train_on: benchmark
+  yaw_rate_max_deg: 15.0
+  env_kwargs: {frame_skip: 5}
+  normalize: {norm_obs: true, norm_reward: true}
+  n_steps: 128
+  batch_size: 2048
+  n_epochs: 5
+  gamma: 0.98
+  gae_lambda: 0.95
+  learning_rate: 3.0e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}
+  eval_freq: 100000
+  n_eval_episodes: 16
+
+Parafoil9DOF-HeightLoss-v0:
+  <<: *defaults
+  n_timesteps: 4000000
+  gamma: 0.99
+  env_kwargs: {frame_skip: 5, reward_weights: {outside: 5.0}}
+
+Parafoil9DOF-LandingZone-v0:
+  <<: *defaults
+  n_timesteps: 8000000
+  gamma: 0.99
+  features: [touchdown]
+  env_kwargs: {frame_skip: 5, reward_weights: {glide: 1.0}}
