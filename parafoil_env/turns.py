@@ -82,3 +82,31 @@ def max_turn_rate(model, delta_s=0.0, steps=4):
         turns = continue_turns(model, glide, delta_s, np.linspace(DELTA_A_MAX / steps, DELTA_A_MAX, steps))
         _MAX_TURN_RATES[key] = abs(turns[-1]["omega"])
     return _MAX_TURN_RATES[key]
+
+
+SPIRAL_BRAKES = tuple(np.linspace(0.0, 1.0, 51))
+
+
+def steepest_spiral(model, delta_s_values=SPIRAL_BRAKES, settle_s=60.0, average_s=30.0):
+    """(delta_s, delta_a, sink rate m/s) of the constant controls that descend fastest once settled
+    (the height-loss turn of Sec. V at its steepest): each symmetric brake of `delta_s_values` with
+    full asymmetric brake (and with none, for the straight stalled descent) flown from the zero-brake
+    glide for `settle_s`, the sink rate averaged over the next `average_s` (time simulation, not the
+    turn continuation: beyond about delta_s 0.5 the fast descents are stalled turns the continuation
+    from the glide does not reach)."""
+    from parafoil_env.model import DT
+    from parafoil_env.trim import find_trim
+
+    glide = next(t for t in find_trim(model, 0.0) if t.stable).state
+    controls = np.array([(s, a) for s in delta_s_values for a in (0.0, DELTA_A_MAX)])
+    settle, total = int(round(settle_s / DT)), int(round((settle_s + average_s) / DT))
+    sink = np.empty(len(controls))
+    for i, u in enumerate(controls):
+        states = np.empty((total + 1, 18))
+        states[0] = glide
+        steps = model.run_into(states, np.tile(u, (total, 3, 1)), np.zeros(3), DT, np.empty((total, 3)))
+        sink[i] = states[settle + 1:, 17].mean() if steps == total else math.nan
+    if not np.isfinite(sink).all():
+        raise ValueError("a constant-control descent diverged")
+    best = int(np.argmax(sink))
+    return float(controls[best, 0]), float(controls[best, 1]), float(sink[best])

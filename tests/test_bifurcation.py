@@ -66,3 +66,17 @@ def test_steady_turn_matches_simulation(model, glide):
     assert turn["yaw_rate_deg_s"] == pytest.approx(math.degrees(traj["rp"][late].mean()), rel=0.01)
     assert turn["sink_rate_m_s"] == pytest.approx(traj["wc"][late].mean(), rel=0.01)
     assert turn["alpha_deg"] == pytest.approx(math.degrees(traj["alpha_p"][late].mean()), rel=0.01)
+
+
+def test_steepest_spiral_is_a_stalled_turn_sinking_faster_than_the_straight_stall(model, glide):
+    from parafoil_env.turns import steepest_spiral
+
+    delta_s, delta_a, sink = steepest_spiral(model, np.linspace(0.0, 1.0, 11))
+    assert delta_a == 0.24 and 0.4 <= delta_s <= 0.8
+    # faster than the zero-brake full turn (5.67 m/s, docs/BIFURCATION.md) and the full-brake straight stall
+    straight = simulate(model, glide.state, Schedule.ramps((0.0, 1.0, 0.0)), 90.0)
+    assert sink > straight["wc"][straight.t >= 60.0].mean() + 0.1 > 5.67 + 0.1
+    # the settled sink of those controls, flown independently
+    traj = simulate(model, glide.state, Schedule.ramps((0.0, delta_s, delta_a)), 90.0)
+    assert traj["wc"][traj.t >= 60.0].mean() == pytest.approx(sink, rel=0.01)
+    assert np.ptp(traj["wc"][traj.t >= 60.0]) < 0.05                   # settled, not a limit cycle
