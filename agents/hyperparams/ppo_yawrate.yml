@@ -3,7 +3,8 @@
 # deg/s, docs/BIFURCATION.md, and NDI (best) caps its command at 15), and NDI's inner loop gives the
 # asymmetric brake. Otherwise the settings of ppo.yml, its rewards and features included.
 Parafoil9DOF-Heading-v0: &defaults
-  n_timesteps: 1500000
+  # at 1.5M (ppo.yml's heading budget) four of five seeds still gained 5-20 per 0.3M steps (docs/TRAINING.md)
+  n_timesteps: 3000000
   n_envs: 64
   policy: MlpPolicy
   train_on: benchmark
@@ -22,6 +23,7 @@ Parafoil9DOF-Heading-v0: &defaults
   eval_freq: 100000
   n_eval_episodes: 16
 
+# height loss and landing: ppo.yml's settings, not trained yet (docs/TRAINING.md)
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
   n_timesteps: 4000000
