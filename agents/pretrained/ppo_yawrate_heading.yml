@@ -1,0 +1,51 @@
+algo: ppo_yawrate
+backend: sb3
+env_id: Parafoil9DOF-Heading-v0
+hyperparameters:
+  batch_size: 2048
+  clip_range: 0.2
+  ent_coef: 0.0
+  env_kwargs:
+    domain_randomization:
+      drag_scale:
+      - 0.95
+      - 1.1
+      lift_scale:
+      - 0.95
+      - 1.05
+      payload_mass:
+      - 110.0
+      - 160.0
+      rigging_deg:
+      - 8.0
+      - 10.0
+    frame_skip: 5
+    turbulence_w20:
+    - 0.0
+    - 15.4
+    wind_speed:
+    - 0.0
+    - 8.0
+  eval_freq: 100000
+  gae_lambda: 0.95
+  gamma: 0.98
+  learning_rate: 0.0003
+  n_envs: 64
+  n_epochs: 5
+  n_eval_episodes: 16
+  n_steps: 128
+  n_timesteps: 3000000
+  normalize:
+    norm_obs: true
+    norm_reward: true
+  policy: MlpPolicy
+  policy_kwargs:
+    log_std_init: -1.0
+    net_arch:
+    - 64
+    - 64
+  train_on: benchmark
+  yaw_rate_max_deg: 15.0
+n_envs: 64
+seed: 3
+timesteps: 3000000
