@@ -4,12 +4,12 @@
 
 The steepest constant-control descent of each scenario's plant (`parafoil_env.turns.steepest_spiral`:
 a stalled spiral, full asymmetric brake; in `mismatch` each episode's own plant, known to it) is flown
-from the start of each of the benchmark's test scenarios, every condition, with the region limit
-lifted so that it ends only at the target height: it ignores the zone and the wind, so its time is
-the floor of a controller that holds its controls steady (one that stays over the zone pays for it;
-one that varies them can use the transients, which the learners do, by about 1 %). Printed beside the stored rows of the
-benchmark (`--results`, the same scenario seeds): the orbit guidance's and each learner's IQM, and
-how far above the floor they are.
+from the start of each of the benchmark's test scenarios in its condition's wind and turbulence, with
+the region limit lifted so that it ends only at the target height: it ignores the zone (it drifts with
+the wind), so its time is the floor of a controller that holds its controls steady (one that stays over
+the zone pays for it; one that varies them can use the transients, as the learners do, by about 1 %).
+Printed beside the stored rows of the benchmark (`--results`, the same scenario seeds): the orbit
+guidance's and each learner's IQM, and how far above the floor they are.
 """
 
 import argparse

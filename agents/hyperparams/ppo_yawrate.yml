@@ -1,6 +1,6 @@
 # PPO as the outer loop of NDI (agents/hybrid.py): the agent commands the symmetric brake and a yaw
-# rate, its second action times yaw_rate_max_deg (deg/s; the canopy's full-brake steady turn is 15.2
-# deg/s, docs/BIFURCATION.md, and NDI (best) caps its command at 15), and NDI's inner loop gives the
+# rate, its second action times yaw_rate_max_deg (deg/s; the canopy's steady yaw rate at full asymmetric
+# brake is 15.2 deg/s, docs/BIFURCATION.md, and NDI (best) caps its command at 15), and NDI's inner loop gives the
 # asymmetric brake. Otherwise the settings of ppo.yml, its rewards and features included.
 Parafoil9DOF-Heading-v0: &defaults
   # at 1.5M (ppo.yml's heading budget) four of five seeds still gained 5-20 per 0.3M steps (docs/TRAINING.md)
