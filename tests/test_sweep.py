@@ -103,9 +103,11 @@ def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, tmp_path):
                             stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
     runs = [tmp_path / f"ppo_heading_seed{s}" for s in range(3)]
     deadline = time.time() + 120
-    while not any((r / "final_model.zip").exists() for r in runs) and time.time() < deadline:
+    # train_time.txt is a run's last file (after the final model and its normalisation): a model still being
+    # written would change its mtime after it is read
+    while not any((r / "train_time.txt").exists() for r in runs) and time.time() < deadline:
         time.sleep(0.1)
-    finished = {r: (r / "final_model.zip").stat().st_mtime for r in runs if (r / "final_model.zip").exists()}
+    finished = {r: (r / "final_model.zip").stat().st_mtime for r in runs if (r / "train_time.txt").exists()}
     time.sleep(2.0)                                   # they report to Tune; the third trial is starting
     proc.send_signal(signal.SIGINT)                   # Ctrl-C: Tune stops and saves the experiment
     proc.communicate(timeout=120)
