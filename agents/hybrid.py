@@ -19,6 +19,7 @@ from agents.evaluation import REFERENCES, SB3Controller
 from agents.vec_wrapper import AppendingVecEnvWrapper, PicklableVecEnvWrapper, appended_box
 from baselines.policies import YawRateInnerLoop
 from parafoil_env.envs import task_for
+from parafoil_env.envs.engine import brakes_from_actions
 
 
 def reference_factory(env_id):
@@ -74,7 +75,7 @@ class ResidualController:
 def inner_loop_actions(inner, actions, yaw_rate_max):
     """The environment's actions for a batch of yaw-rate hybrid actions (delta_s, r_cmd / yaw_rate_max)."""
     a = np.clip(np.atleast_2d(np.asarray(actions, dtype=np.float64)), -1.0, 1.0)
-    inner.commands[:, 0] = 0.5 * (a[:, 0] + 1.0)
+    inner.commands[:, 0] = brakes_from_actions(a)[:, 0]
     inner.commands[:, 1] = a[:, 1] * yaw_rate_max
     return inner.predict(a)[0]
 

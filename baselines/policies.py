@@ -19,7 +19,7 @@ from baselines.glide_polar import glide_polar
 from baselines.ndi import NDIController
 from baselines.wind_estimate import WindEstimator, measure
 from parafoil_env.envs.core import glide_trim
-from parafoil_env.model import DELTA_A_MAX
+from parafoil_env.envs.engine import actions_from_brakes
 
 
 def _engine(env):
@@ -58,7 +58,7 @@ class EnginePolicy:
         for i, ctl in enumerate(self.controllers):
             ctl.delta_a = sim.B[i, 1]                     # the actuator's real position
             delta_s, delta_a = self.controls(i, ctl)
-            actions[i] = (2.0 * delta_s - 1.0, delta_a / DELTA_A_MAX)
+            actions[i] = actions_from_brakes((delta_s, delta_a))
         single = np.ndim(observation) == 1
         return (actions[0] if single else actions), state
 

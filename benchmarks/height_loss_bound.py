@@ -24,7 +24,7 @@ import parafoil_env  # noqa: F401  (registers the ids)
 from agents.benchmark import BASE_SEED, reference_name, score
 from agents.evaluation import CONDITIONS, FRAME_SKIP, height_loss_metrics, run_episodes
 from parafoil_env import ParafoilModel
-from parafoil_env.model import DELTA_A_MAX
+from parafoil_env.envs.engine import actions_from_brakes
 from parafoil_env.turns import steepest_spiral
 
 ENV_ID = "Parafoil9DOF-HeightLoss-v0"
@@ -34,8 +34,7 @@ class ConstantControls:
     """Row i's (delta_s, delta_a) = controls[i] at every step, as actions."""
 
     def __init__(self, controls):
-        controls = np.asarray(controls, dtype=np.float64)
-        self.action = np.column_stack([2.0 * controls[:, 0] - 1.0, controls[:, 1] / DELTA_A_MAX]).astype(np.float32)
+        self.action = actions_from_brakes(controls)
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         return self.action, state

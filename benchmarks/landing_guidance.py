@@ -20,6 +20,7 @@ import parafoil_env  # noqa: F401
 from agents.evaluation import CONDITIONS
 from baselines.glide_polar import glide_polar
 from baselines.landing import PrecisionLandingPolicy
+from parafoil_env.envs.engine import actions_from_brakes
 
 LANDING = "Parafoil9DOF-LandingZone-v0"
 VARIANTS = {"estimated wind, speed-up 25 m, model-timed flare": {},
@@ -183,7 +184,7 @@ def glide_scatter(condition, brake, n, base_seed, drop_m=30.0):
     env = gym.make_vec(LANDING, num_envs=n, autoreset_mode="SAME_STEP", frame_skip=5, **CONDITIONS[condition])
     env.reset(seed=base_seed)
     engine = env.unwrapped.engine
-    action = np.tile(np.array([2.0 * brake - 1.0, 0.0], dtype=np.float32), (n, 1))
+    action = np.tile(actions_from_brakes((brake, 0.0)), (n, 1))
     live = np.ones(n, dtype=bool)                           # the first episode of each row only
     for _ in range(100):                                    # 10 s: settle in the brake's glide
         _, _, term, trunc, _ = env.step(action)

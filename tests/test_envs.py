@@ -11,6 +11,7 @@ import pytest
 import parafoil_env  # noqa: F401  (registers the ids)
 from parafoil_env.envs import ENV_IDS
 from parafoil_env.envs.core import Simulator
+from parafoil_env.envs.engine import actions_from_brakes, brakes_from_actions
 from parafoil_env.envs.env import ParafoilVectorEnv
 from parafoil_env.wind import dryden_scales, dryden_step
 
@@ -116,6 +117,17 @@ def test_out_of_box_actions_are_clipped_and_brakes_rate_limited():
     free = gym.make("Parafoil9DOF-Heading-v0", brake_rate=None).unwrapped
     free.reset(seed=0)
     assert free.step(np.array([1.0, 1.0], dtype=np.float32))[4]["brakes"] == pytest.approx([1.0, 0.24])
+
+
+def test_brakes_and_actions_map_both_ways():
+    """a = (-1, -1) is no symmetric brake and full left asymmetric brake; the two maps invert each other."""
+    assert brakes_from_actions(np.array([[-1.0, -1.0], [1.0, 0.5]])) == pytest.approx(np.array([[0.0, -0.24], [1.0, 0.12]]))
+    brakes = np.array([[0.3, 0.1], [0.58, -0.24]])
+    assert actions_from_brakes(brakes).dtype == np.float32
+    assert brakes_from_actions(actions_from_brakes(brakes)) == pytest.approx(brakes, rel=1e-6)
+    env = gym.make("Parafoil9DOF-Heading-v0", brake_rate=None).unwrapped
+    env.reset(seed=0)
+    assert env.step(actions_from_brakes((0.3, 0.1)))[4]["brakes"] == pytest.approx([0.3, 0.1], rel=1e-6)
 
 
 def test_reward_terms_sum_to_the_reward():

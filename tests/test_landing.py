@@ -13,8 +13,8 @@ from baselines.wind_estimate import WindEstimator, measure
 from parafoil_env import ParafoilModel
 from parafoil_env.dynamics import wrap_angle
 from parafoil_env.envs.core import Simulator
+from parafoil_env.envs.engine import actions_from_brakes
 from parafoil_env.envs.tasks.base import payload_height_and_velocity
-from parafoil_env.model import DELTA_A_MAX
 
 LANDING = "Parafoil9DOF-LandingZone-v0"
 
@@ -125,7 +125,7 @@ def test_heading_loop_holds_heading_in_turbulence_when_it_inverts_the_local_wind
             for i, ctl in enumerate(controllers):
                 ctl.delta_a = engine.sim.B[i, 1]
                 wind = measure(engine)[i] if local else estimator.estimate[i]
-                action[i] = (-1.0, ctl.command(engine.sim.X[i], psi_cmd=psi_cmd[i], wind=wind) / DELTA_A_MAX)
+                action[i] = actions_from_brakes((0.0, ctl.command(engine.sim.X[i], psi_cmd=psi_cmd[i], wind=wind)))
             env.step(action)
             if step >= 100:
                 late.append(np.abs(wrap_angle(psi_cmd - engine.sim.X[:, 8])))

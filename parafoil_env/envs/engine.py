@@ -18,6 +18,20 @@ from parafoil_env.model import DELTA_A_MAX, DT
 
 _TIME_EPS = 1e-9
 
+# action a in [-1, 1]^2 <-> brakes (delta_s, delta_a) = ((a0 + 1) / 2, DELTA_A_MAX a1)
+ACTION_OFFSET = np.array([1.0, 0.0])
+ACTION_SCALE = np.array([0.5, DELTA_A_MAX])
+
+
+def brakes_from_actions(actions, out=None):
+    """The brakes (delta_s, delta_a) that actions in [-1, 1]^2 (last axis) command."""
+    return np.multiply(np.add(actions, ACTION_OFFSET), ACTION_SCALE, out=out)
+
+
+def actions_from_brakes(brakes):
+    """The float32 actions (last axis) that command the brakes (delta_s, delta_a)."""
+    return (np.asarray(brakes, dtype=np.float64) / ACTION_SCALE - ACTION_OFFSET).astype(np.float32)
+
 
 def check_actions(actions, n):
     """(n, 2) float64 actions clipped to [-1, 1]; ValueError for a bad shape or non-finite values."""
@@ -85,10 +99,6 @@ class Engine:
     `task`: an env id, a task name or a `Task` subclass. The time limit is
     `max_episode_seconds` (default: the task's), capped at `max_episode_steps`
     steps of this frame skip when given (as Gymnasium's TimeLimit caps `make`)."""
-
-    # action a in [-1, 1]^2 -> (delta_s, delta_a) = ((a0 + 1) / 2, 0.24 a1)
-    _ACTION_OFFSET = np.array([1.0, 0.0])
-    _ACTION_SCALE = np.array([0.5, DELTA_A_MAX])
 
     def __init__(self, task, n, frame_skip=1, brake_rate=1.0, wind_speed=None, turbulence_w20=0.0,
                  domain_randomization=None, reward_weights=None, params=None, max_episode_seconds=None,
@@ -188,7 +198,7 @@ class Engine:
     def step(self, actions, rngs, hold=None):
         """Advance all rows but those where the mask `hold` is True (they keep their state and
         draw no random numbers); returns (rewards, terminated, truncated)."""
-        np.multiply(actions + self._ACTION_OFFSET, self._ACTION_SCALE, out=self.commands)
+        brakes_from_actions(actions, out=self.commands)
         active = None if hold is None else ~hold
         self.task.pre_step(self.sim, self.TASK, rngs, active)
         self.sim.advance(self.commands, rngs, active)
