@@ -50,9 +50,10 @@ REFERENCES = {
 
 
 def make_eval_env(env_id, n, condition, frame_skip=FRAME_SKIP):
-    """The native vector env (same-step autoreset) of one benchmark condition."""
-    return gym.make_vec(env_id, num_envs=n, autoreset_mode="SAME_STEP", frame_skip=frame_skip,
-                        **CONDITIONS[condition])
+    """The native vector env (same-step autoreset) of one benchmark condition (a name of
+    `CONDITIONS`, or the env options of another)."""
+    options = CONDITIONS[condition] if isinstance(condition, str) else condition
+    return gym.make_vec(env_id, num_envs=n, autoreset_mode="SAME_STEP", frame_skip=frame_skip, **options)
 
 
 CHUNK = 64                # rows per network evaluation (SB3Controller.predict)

@@ -34,11 +34,17 @@ def _engine(env):
 class EnginePolicy:
     """Common part: one NDI controller per sub-environment, a wind source, actions from
     (delta_s, delta_a). `wind`: "oracle" (the steady wind the environment draws, an ideal
-    estimate) or "estimated" (`wind_estimate.WindEstimator` on the sensors' wind triangle)."""
+    estimate) or "estimated" (`wind_estimate.WindEstimator` on the sensors' wind triangle).
+    `plant`: "nominal" (NDI inverts the nominal model, as a real system would) or "known" (an
+    oracle of the model: NDI inverts each episode's own plant, which differs under domain
+    randomisation; a guidance's own model, its glide polar, stays nominal)."""
 
-    def __init__(self, env, variant="best", wind="oracle"):
+    def __init__(self, env, variant="best", wind="oracle", plant="nominal"):
         if wind not in ("oracle", "estimated"):
             raise ValueError(f"wind must be 'oracle' or 'estimated', got {wind!r}")
+        if plant not in ("nominal", "known"):
+            raise ValueError(f"plant must be 'nominal' or 'known', got {plant!r}")
+        self.plant_known = plant == "known"
         self.engine = _engine(env)
         model = self.engine.sim.model
         self.controllers = [NDIController(model, variant, dt=self.engine.dt) for _ in range(self.engine.n)]
@@ -51,6 +57,8 @@ class EnginePolicy:
         sim = self.engine.sim
         for i in np.flatnonzero(sim.t < self._last_t):    # a new episode in row i
             self.estimator.restart(i)
+            if self.plant_known:
+                self.controllers[i].model = sim.row_models[i]
             self.start_episode(i)
         self._last_t = sim.t.copy()
         self.estimator.update(measure(self.engine))

@@ -121,7 +121,8 @@ def test_out_of_box_actions_are_clipped_and_brakes_rate_limited():
 
 def test_brakes_and_actions_map_both_ways():
     """a = (-1, -1) is no symmetric brake and full left asymmetric brake; the two maps invert each other."""
-    assert brakes_from_actions(np.array([[-1.0, -1.0], [1.0, 0.5]])) == pytest.approx(np.array([[0.0, -0.24], [1.0, 0.12]]))
+    expected = np.array([[0.0, -0.24], [1.0, 0.12]])
+    assert brakes_from_actions(np.array([[-1.0, -1.0], [1.0, 0.5]])) == pytest.approx(expected)
     brakes = np.array([[0.3, 0.1], [0.58, -0.24]])
     assert actions_from_brakes(brakes).dtype == np.float32
     assert brakes_from_actions(actions_from_brakes(brakes)) == pytest.approx(brakes, rel=1e-6)

@@ -75,15 +75,35 @@ def _episode(env, policy, seed):
     return infos
 
 
-def test_ndi_policy_settles_after_each_heading_step():
-    env = gym.make("Parafoil9DOF-Heading-v0", frame_skip=5)
-    infos = _episode(env, NDIHeadingPolicy(env), seed=3)
+def _assert_settles_after_each_step(infos):
     commands = np.array([i["heading_command_deg"] for i in infos])
     errors = np.array([i["heading_error_deg"] for i in infos])
     change = np.flatnonzero(np.abs(np.diff(commands)) > 1e-9) + 1
     for start, stop in zip(change, list(change[1:]) + [len(infos)], strict=True):
         settled = errors[start:stop][int(15.0 / 0.1):]            # 15 s after the step
-        assert np.abs(settled).max() < 3.0
+        assert settled.size == 0 or np.abs(settled).max() < 3.0
+
+
+def test_ndi_policy_settles_after_each_heading_step():
+    env = gym.make("Parafoil9DOF-Heading-v0", frame_skip=5)
+    _assert_settles_after_each_step(_episode(env, NDIHeadingPolicy(env), seed=3))
+
+
+def test_ndi_with_the_plant_known_inverts_each_episodes_own_plant():
+    heavy = {"payload_mass": (160.0, 160.0), "lift_scale": (0.95, 0.95), "rigging_deg": (10.0, 10.0)}
+    traces = {}
+    for plant in ("nominal", "known"):
+        env = gym.make("Parafoil9DOF-Heading-v0", frame_skip=5, domain_randomization=heavy)
+        policy = NDIHeadingPolicy(env, plant=plant)
+        infos = _episode(env, policy, seed=3)
+        sim = env.unwrapped.engine.sim
+        assert sim.row_models[0].params.payload_mass == 160.0
+        assert policy.controllers[0].model is (sim.row_models[0] if plant == "known" else sim.model)
+        _assert_settles_after_each_step(infos)                            # either way
+        traces[plant] = np.array([i["heading_error_deg"] for i in infos])
+    assert np.abs(traces["known"] - traces["nominal"]).max() > 0.01      # the inversion's model changed the flight
+    with pytest.raises(ValueError, match="plant"):
+        NDIHeadingPolicy(env, plant="exact")
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
