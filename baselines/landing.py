@@ -48,9 +48,9 @@ class PrecisionLandingPolicy(EnginePolicy):
                  flare_brake=1.0, flare_lead_m=0.0, capture_m=25.0, loiter_rate=0.2, align_deg=30.0,
                  s_turn_deg=60.0, s_turn_period_s=12.0, turn_radius_m=33.0, efficiency_tau_s=8.0,
                  gust_penalty=0.11, speed_up_m=25.0, predict_below_m=150.0, predict_period_s=1.0,
-                 predict_gust_scale=2.0, flare_timing="model", flare_search_m=(2.0, 10.0, 0.25), flare_period_s=0.25):
-        super().__init__(env, variant, wind)
-        self.polar = glide_polar(self.engine.sim.model)
+                 predict_gust_scale=2.0, flare_timing="model", flare_search_m=(2.0, 10.0, 0.25), flare_period_s=0.25,
+                 plant="nominal"):
+        super().__init__(env, variant, wind, plant)
         self.final_leg_m, self.min_leg_m = final_leg_m, min_leg_m
         self.loiter_radius_m, self.plan_brake = loiter_radius_m, plan_brake
         self.turn_rate, self.turn_sink, self.margin_m = turn_rate, turn_sink, margin_m
@@ -72,8 +72,9 @@ class PrecisionLandingPolicy(EnginePolicy):
         self.returning = np.zeros(n, dtype=bool)   # sent back from the final: fly through the EMP
         # below `predict_below_m` the final's brake comes from shooting the nominal model to the ground
         self.predict_below_m, self.predict_every = predict_below_m, max(1, round(predict_period_s / self.engine.dt))
-        self.predictor = TouchdownPredictor(self.engine.sim.model, self.engine.sim.rates, self.polar.brakes[::2],
-                                            flare_height_m, flare_brake, speed_up_m)
+        self._planning = {}
+        self.polar, self.predictor = self._planning_for(self.engine.sim.model)
+        self.row_planning = [(self.polar, self.predictor)] * n      # per row: its own plant's, when known
         self.planned_brake = np.full(n, math.nan)
         self.planned_progress = np.ones(n)
         self.predict_gust_scale = predict_gust_scale
@@ -89,7 +90,17 @@ class PrecisionLandingPolicy(EnginePolicy):
         self.flare_every = max(1, round(flare_period_s / self.engine.dt))
         self.flare_at = np.full(n, self.predictor.flare_height_m)     # -1 without a flare
 
+    def _planning_for(self, model):
+        """(glide polar, touchdown predictor) of a model, cached by its parameters."""
+        if model.params not in self._planning:
+            polar = glide_polar(model)
+            self._planning[model.params] = polar, TouchdownPredictor(
+                model, self.engine.sim.rates, polar.brakes[::2], self.flare_height_m, self.flare_brake, self.speed_up_m)
+        return self._planning[model.params]
+
     def start_episode(self, i):
+        if self.plant_known:
+            self.row_planning[i] = self._planning_for(self.engine.sim.row_models[i])
         self.phase[i] = HOMING
         self.efficiency[i] = 1.0
         self.leg[i] = self.final_leg_m
@@ -172,6 +183,7 @@ class PrecisionLandingPolicy(EnginePolicy):
         e = self.engine
         x, wind, target = e.sim.X[i], self.wind(i), e.target(i)
         height = e.metric("payload_height_m")[i]
+        self.polar, self.predictor = self.row_planning[i]
         self._learn_efficiency(i, x, wind)
         gust_sigma = self.estimator.gust_sigma(i)
         self._efficiency = min(self.efficiency[i], 1.0 - self.gust_penalty * gust_sigma)

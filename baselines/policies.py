@@ -37,7 +37,7 @@ class EnginePolicy:
     estimate) or "estimated" (`wind_estimate.WindEstimator` on the sensors' wind triangle).
     `plant`: "nominal" (NDI inverts the nominal model, as a real system would) or "known" (an
     oracle of the model: NDI inverts each episode's own plant, which differs under domain
-    randomisation; a guidance's own model, its glide polar, stays nominal)."""
+    randomisation; the precision landing guidance plans with that plant too)."""
 
     def __init__(self, env, variant="best", wind="oracle", plant="nominal"):
         if wind not in ("oracle", "estimated"):
@@ -154,8 +154,8 @@ class OrbitPolicy(EnginePolicy):
     deepest pre-stall brake whose airspeed still makes it good."""
 
     def __init__(self, env, variant="best", wind="oracle", radius_m=30.0, gain=0.05, delta_s=1.0,
-                 penetration_margin=1.0, station_gain=0.05, station_speed=2.0):
-        super().__init__(env, variant, wind)
+                 penetration_margin=1.0, station_gain=0.05, station_speed=2.0, plant="nominal"):
+        super().__init__(env, variant, wind, plant)
         self.radius_m, self.gain, self.delta_s = radius_m, gain, delta_s
         self.penetration_margin = penetration_margin
         self.station_gain, self.station_speed = station_gain, station_speed

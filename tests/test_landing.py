@@ -12,7 +12,7 @@ from baselines.touchdown import TouchdownPredictor
 from baselines.wind_estimate import WindEstimator, measure
 from parafoil_env import ParafoilModel
 from parafoil_env.dynamics import wrap_angle
-from parafoil_env.envs.core import Simulator
+from parafoil_env.envs.core import Simulator, glide_trim
 from parafoil_env.envs.engine import actions_from_brakes
 from parafoil_env.envs.tasks.base import payload_height_and_velocity
 
@@ -64,6 +64,22 @@ def test_precision_landing_lands_near_the_target_in_steady_wind():
             misses[i] = info["final_info"]["distance_m"][i]
             done[i] = True
     assert np.median(misses) < 15.0 and np.percentile(misses, 75) < 40.0
+
+
+def test_precision_landing_with_the_plant_known_plans_with_each_episodes_own_plant():
+    heavy = {"payload_mass": (160.0, 160.0), "lift_scale": (0.95, 0.95)}
+    env = gym.make_vec(LANDING, num_envs=2, autoreset_mode="SAME_STEP", frame_skip=5, domain_randomization=heavy)
+    obs, _ = env.reset(seed=0)
+    sim = env.unwrapped.engine.sim
+    nominal, known = PrecisionLandingPolicy(env), PrecisionLandingPolicy(env, plant="known")
+    for policy in (nominal, known):
+        policy.predict(obs)
+    assert all(planning == nominal.row_planning[0] for planning in nominal.row_planning)
+    polar, predictor = known.row_planning[1]
+    assert predictor.model.params == sim.row_models[1].params and known.controllers[1].model is sim.row_models[1]
+    trim = glide_trim(sim.row_models[1])
+    assert polar.airspeed_h[0] == pytest.approx(np.hypot(trim[15], trim[16]), rel=1e-3)
+    assert polar.airspeed_h[0] > 1.05 * nominal.polar.airspeed_h[0]     # heavier, less lift: faster
 
 
 def test_touchdown_predictor_lands_where_the_simulator_does():

@@ -1,0 +1,93 @@
+"""How much of the analytic reference's score the benchmark's hard conditions cost it: a learner's room.
+
+    python benchmarks/reference_room.py [--env Parafoil9DOF-Heading-v0 ...] [--episodes 50]
+                                        [--base-seed 100000] [--results docs/benchmark.json]
+
+On each task's test scenarios (the benchmark's seeds: the same commands or targets and steady winds),
+the task's reference (`agents.evaluation.REFERENCES`: NDI, the orbit guidance, the precision landing
+guidance) is flown in each condition and beside it with what makes that condition hard taken away:
+in `wind+turbulence` and `strong` the turbulence (the steady wind kept), in `mismatch` the model error
+(`plant="known"`: NDI inverts each episode's own plant and the landing guidance plans with it). The
+paired per-scenario difference is what the condition costs the reference; a controller that undid all
+of it would score about the oracle's IQM. Printed beside the stored rows (`--results`): the reference's
+interval, whose lower end a learner's whole interval must lie below to count as better, and the
+learners' IQMs.
+"""
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from agents.benchmark import BASE_SEED, PRIMARY, iqm_ci, reference_name, score
+from agents.evaluation import CONDITIONS, evaluate
+from baselines.landing import PrecisionLandingPolicy
+from baselines.policies import NDIHeadingPolicy, OrbitPolicy
+from parafoil_env.envs import ENV_IDS, task_for
+
+# each task's reference (as `evaluation.REFERENCES` builds it) with the model it plans with
+REFERENCE_WITH_PLANT = {
+    "heading": lambda env, plant: NDIHeadingPolicy(env, "best", wind="estimated", plant=plant),
+    "height_loss": lambda env, plant: OrbitPolicy(env, wind="estimated", plant=plant),
+    "landing_zone": lambda env, plant: PrecisionLandingPolicy(env, plant=plant),
+}
+EASIER = {   # condition -> (what is taken away, the env options, the reference's plant)
+    "wind+turbulence": ("no turbulence", {**CONDITIONS["wind+turbulence"], "turbulence_w20": 0.0}, "nominal"),
+    "strong": ("no turbulence", {**CONDITIONS["strong"], "turbulence_w20": 0.0}, "nominal"),
+    "mismatch": ("plant known", CONDITIONS["mismatch"], "known"),
+}
+
+
+def reference_scores(env_id, condition, plant, n, base_seed):
+    """The reference's per-scenario primary score in a condition (a name of `CONDITIONS` or env options)."""
+    task = task_for(env_id).name
+    rows = evaluate(env_id, lambda env: REFERENCE_WITH_PLANT[task](env, plant), condition, n, base_seed)
+    return score(rows, PRIMARY[task], task)
+
+
+def fmt(iqm, lo, hi):
+    return f"{iqm:.3g} [{lo:.3g}, {hi:.3g}]"
+
+
+def room_table(env_id, stored, n, base_seed):
+    """Markdown lines: per condition the reference, the reference with the difficulty taken away, the
+    paired mean cost and the stored learners' IQMs."""
+    task = task_for(env_id).name
+    reference = reference_name(env_id)
+    algos = sorted({a for c in CONDITIONS for a in stored[f"{env_id}|{c}"]["rl"]})
+    lines = [f"{env_id}: {PRIMARY[task]} IQM [95 % interval] over the test scenarios (seeds {base_seed}...)", "",
+             f"| condition | {reference} | the same, the condition's difficulty taken away | paired mean cost | "
+             + " | ".join(algos) + " |", "|---|---|---|---|" + "---|" * len(algos)]
+    for condition in CONDITIONS:
+        hard = reference_scores(env_id, condition, "nominal", n, base_seed)
+        entry = stored[f"{env_id}|{condition}"]
+        if not np.allclose(hard, score(entry["controllers"][reference], PRIMARY[task], task), rtol=1e-9):
+            raise RuntimeError(f"the reference's rows in {condition} differ from the stored ones: other scenarios "
+                               "or code")
+        cells = [fmt(*iqm_ci([hard]))]
+        if condition in EASIER:
+            label, options, plant = EASIER[condition]
+            easy = reference_scores(env_id, options, plant, n, base_seed)
+            cells += [f"{label}: {fmt(*iqm_ci([easy]))}", f"{np.mean(hard - easy):+.3g}"]
+        else:
+            cells += ["-", "-"]
+        cells += [f"{entry['rl'][a]['iqm']:.3g}" if a in entry["rl"] else "-" for a in algos]
+        lines.append(f"| {condition} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--env", nargs="+", default=list(ENV_IDS.values()))
+    parser.add_argument("--episodes", type=int, default=50)
+    parser.add_argument("--base-seed", type=int, default=BASE_SEED)
+    parser.add_argument("--results", type=Path, default=Path("docs/benchmark.json"))
+    args = parser.parse_args()
+    stored = json.loads(args.results.read_text())
+    for env_id in args.env:
+        print("\n".join(room_table(env_id, stored, args.episodes, args.base_seed)) + "\n", flush=True)
+
+
+if __name__ == "__main__":
+    main()
