@@ -26,9 +26,9 @@ Parafoil9DOF-Heading-v0: &defaults
 
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
-  # at 2M no seed was flat (the three that looked flat rose again later); at 4M four of five are flat
-  # from about 2.8M, seed 1 still rises (docs/TRAINING.md)
-  n_timesteps: 4000000
+  # at 2M no seed was flat (the three that looked flat rose again later); at 4M four of five were flat
+  # from about 2.8M, seed 1 still rose; 6M (docs/TRAINING.md)
+  n_timesteps: 6000000
   gamma: 0.99
   # the 'outside' term x5 (default 1): better on validation scenarios in every condition but
   # wind+turbulence (a tie), docs/TRAINING.md
