@@ -19,6 +19,7 @@ import numpy as np
 import parafoil_env  # noqa: F401  (registers the ids)
 from agents.evaluation import FRAME_SKIP, run_episodes
 from baselines.policies import NDIHeadingPolicy
+from parafoil_env.envs.engine import actions_from_brakes
 from parafoil_env.envs.tasks.heading import min_time_error
 from parafoil_env.model import DELTA_A_MAX, DT
 from parafoil_env.turns import max_turn_rate
@@ -36,7 +37,7 @@ class BangBang:
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         t = self.sim.t
         u = np.where(t < self.t1 - 1e-9, self.sign, np.where(t < self.t2 - 1e-9, -self.sign, 0.0))
-        return np.column_stack([-np.ones_like(u), u]).astype(np.float32), state
+        return actions_from_brakes(np.column_stack([np.zeros_like(u), u * DELTA_A_MAX])), state
 
 
 def segment_errors(step_deg, segment_s, n, make_controller, seed=7):
