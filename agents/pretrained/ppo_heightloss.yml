@@ -36,7 +36,7 @@ hyperparameters:
   n_epochs: 5
   n_eval_episodes: 16
   n_steps: 128
-  n_timesteps: 4000000
+  n_timesteps: 6000000
   normalize:
     norm_obs: true
     norm_reward: true
@@ -48,5 +48,5 @@ hyperparameters:
     - 64
   train_on: benchmark
 n_envs: 64
-seed: 1
-timesteps: 4000000
+seed: 3
+timesteps: 6000000
