@@ -41,11 +41,15 @@ TRAINING_MIX = {"wind_speed": (0.0, 8.0), "turbulence_w20": (0.0, 15.4), "domain
 
 
 # Each task's analytic reference (the row RL is ranked against, and the base of the residual
-# hybrids): sensors only, the wind estimated (docs/GUIDANCE.md).
+# hybrids): sensors only, the wind estimated (docs/GUIDANCE.md), the nominal model (`plant="known"`:
+# the oracle of benchmarks/reference_room.py).
 REFERENCES = {
-    "heading": ("NDI (best)", lambda env: NDIHeadingPolicy(env, "best", wind="estimated")),
-    "height_loss": ("orbit guidance + NDI", lambda env: OrbitPolicy(env, wind="estimated")),
-    "landing_zone": ("precision guidance + NDI", lambda env: PrecisionLandingPolicy(env)),
+    "heading": ("NDI (best)",
+                lambda env, plant="nominal": NDIHeadingPolicy(env, "best", wind="estimated", plant=plant)),
+    "height_loss": ("orbit guidance + NDI",
+                    lambda env, plant="nominal": OrbitPolicy(env, wind="estimated", plant=plant)),
+    "landing_zone": ("precision guidance + NDI",
+                     lambda env, plant="nominal": PrecisionLandingPolicy(env, plant=plant)),
 }
 
 
@@ -170,6 +174,13 @@ def landing_metrics(finals):
 EPISODE_METRICS = {"height_loss": height_loss_metrics, "landing_zone": landing_metrics}
 
 
+def ideal_turn(sim):
+    """(rate_max rad/s, ramp_s) of the minimum-time turn the heading score is measured against: the
+    canopy's steady maximum turn rate and the actuator's time for the full asymmetric travel."""
+    ramp_s = DELTA_A_MAX / sim.rates[1] if sim.rates[1] > 0 else 0.0
+    return max_turn_rate(sim.model), ramp_s
+
+
 def evaluate(env_id, make_controller, condition, n_episodes, base_seed, frame_skip=FRAME_SKIP):
     """Per-episode metrics of one controller on `n_episodes` fixed scenarios."""
     env = make_eval_env(env_id, n_episodes, condition, frame_skip)
@@ -177,9 +188,7 @@ def evaluate(env_id, make_controller, condition, n_episodes, base_seed, frame_sk
     series, finals, returns = run_episodes(env, controller, base_seed)
     task = task_for(env_id).name
     if task == "heading":
-        sim = env.unwrapped.engine.sim
-        ramp_s = DELTA_A_MAX / sim.rates[1] if sim.rates[1] > 0 else 0.0     # full asymmetric travel
-        rows = heading_metrics(series, env.unwrapped.engine.dt, max_turn_rate(sim.model), ramp_s)
+        rows = heading_metrics(series, env.unwrapped.engine.dt, *ideal_turn(env.unwrapped.engine.sim))
     else:
         rows = EPISODE_METRICS[task](finals)
     for row, ret in zip(rows, returns, strict=True):

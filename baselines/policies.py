@@ -62,11 +62,11 @@ class EnginePolicy:
             self.start_episode(i)
         self._last_t = sim.t.copy()
         self.estimator.update(measure(self.engine))
-        actions = np.empty((self.engine.n, 2), dtype=np.float32)
+        brakes = np.empty((self.engine.n, 2))
         for i, ctl in enumerate(self.controllers):
             ctl.delta_a = sim.B[i, 1]                     # the actuator's real position
-            delta_s, delta_a = self.controls(i, ctl)
-            actions[i] = actions_from_brakes((delta_s, delta_a))
+            brakes[i] = self.controls(i, ctl)
+        actions = actions_from_brakes(brakes)
         single = np.ndim(observation) == 1
         return (actions[0] if single else actions), state
 

@@ -17,12 +17,11 @@ import gymnasium as gym
 import numpy as np
 
 import parafoil_env  # noqa: F401  (registers the ids)
-from agents.evaluation import FRAME_SKIP, run_episodes
+from agents.evaluation import FRAME_SKIP, ideal_turn, run_episodes
 from baselines.policies import NDIHeadingPolicy
 from parafoil_env.envs.engine import actions_from_brakes
 from parafoil_env.envs.tasks.heading import min_time_error
 from parafoil_env.model import DELTA_A_MAX, DT
-from parafoil_env.turns import max_turn_rate
 
 ENV_ID = "Parafoil9DOF-Heading-v0"
 
@@ -63,11 +62,10 @@ def main():
     print("|---:|---:|---:|---:|---|")
     for step in args.steps_deg:
         ndi, env = segment_errors(step, args.segment_s, 1, lambda e: NDIHeadingPolicy(e, "best", wind="estimated"))
-        sim = env.unwrapped.engine.sim
         first = ndi[0, 0]
         sign = float(np.sign(first))
-        ideal = np.abs(min_time_error(np.zeros(len(ndi)), first, FRAME_SKIP * DT, max_turn_rate(sim.model),
-                                      DELTA_A_MAX / sim.rates[1])).mean()
+        ideal = np.abs(min_time_error(np.zeros(len(ndi)), first, FRAME_SKIP * DT,
+                                      *ideal_turn(env.unwrapped.engine.sim))).mean()
         bang, _ = segment_errors(step, args.segment_s, len(grid),
                                  lambda e, sign=sign: BangBang(e, grid[:, 0], grid[:, 1], sign))
         scores = np.abs(bang).mean(axis=0)

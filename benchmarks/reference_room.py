@@ -21,17 +21,9 @@ from pathlib import Path
 import numpy as np
 
 from agents.benchmark import BASE_SEED, PRIMARY, iqm_ci, reference_name, score
-from agents.evaluation import CONDITIONS, evaluate
-from baselines.landing import PrecisionLandingPolicy
-from baselines.policies import NDIHeadingPolicy, OrbitPolicy
+from agents.evaluation import CONDITIONS, REFERENCES, evaluate
 from parafoil_env.envs import ENV_IDS, task_for
 
-# each task's reference (as `evaluation.REFERENCES` builds it) with the model it plans with
-REFERENCE_WITH_PLANT = {
-    "heading": lambda env, plant: NDIHeadingPolicy(env, "best", wind="estimated", plant=plant),
-    "height_loss": lambda env, plant: OrbitPolicy(env, wind="estimated", plant=plant),
-    "landing_zone": lambda env, plant: PrecisionLandingPolicy(env, plant=plant),
-}
 EASIER = {   # condition -> (what is taken away, the env options, the reference's plant)
     "wind+turbulence": ("no turbulence", {**CONDITIONS["wind+turbulence"], "turbulence_w20": 0.0}, "nominal"),
     "strong": ("no turbulence", {**CONDITIONS["strong"], "turbulence_w20": 0.0}, "nominal"),
@@ -42,7 +34,7 @@ EASIER = {   # condition -> (what is taken away, the env options, the reference'
 def reference_scores(env_id, condition, plant, n, base_seed):
     """The reference's per-scenario primary score in a condition (a name of `CONDITIONS` or env options)."""
     task = task_for(env_id).name
-    rows = evaluate(env_id, lambda env: REFERENCE_WITH_PLANT[task](env, plant), condition, n, base_seed)
+    rows = evaluate(env_id, lambda env: REFERENCES[task][1](env, plant), condition, n, base_seed)
     return score(rows, PRIMARY[task], task)
 
 
