@@ -3,7 +3,7 @@
     python -m agents.sweep --algos ppo sac --envs Parafoil9DOF-Heading-v0 --seeds 0 1 2 --timesteps 200000 \\
         --out runs/sweep                                  # a local Ray runtime, nothing to set up
     python -m agents.sweep ... --out /shared/sweep --address HEAD_IP:6379    # join a cluster (`ray start`)
-    python -m agents.sweep ... --out runs/sweep --resume  # after Ctrl-C or a crash: finished trials stay
+    python -m agents.sweep ... --out runs/sweep --resume  # after Ctrl-C or a crash: finished runs stay
     python -m agents.sweep --optimize --algo ppo --env Parafoil9DOF-Heading-v0 --trials 16 --timesteps 200000 \\
         --out runs/search                                 # Optuna TPE + ASHA; writes runs/search/best_ppo.yml
 
@@ -12,7 +12,10 @@ writes, so `python -m agents.benchmark --runs DIR` evaluates a sweep). Trials ch
 train.py's own checkpoints; Ray's failure config retries a trial whose worker or node dies, and the
 retry resumes from the run directory's newest checkpoint (on storage every node sees). Ray Tune's
 experiment state lives in `DIR/tune/`; `DIR/sweep.json` lists every trial with its status, final
-evaluation and wall-clock. Scheduling, retries and resumption are Ray's.
+evaluation and wall-clock. Scheduling and retries are Ray's. A run directory is the record of whether its
+run finished: a matrix sweep's `--resume` schedules the cells whose run is unfinished and nothing else
+(with Tune's own restore a trial that an interrupt caught was once left INCOMPLETE after the resumed
+sweep had ended, on CI); a search's `--resume` restores the Tune experiment, whose searcher state it needs.
 """
 
 from __future__ import annotations
@@ -53,7 +56,7 @@ def run_trial(config):
         fh.write(f"{time.time():.3f} {os.getpid()}\n")
     started = time.time()
     timesteps = config["timesteps"]                         # None: the hyperparameter file's budget
-    if not (run / "final_model.zip").exists():
+    if not finished(run):
         overrides = dict(config.get("overrides") or {})
         if timesteps is not None:
             overrides.setdefault("eval_freq", max(1, int(timesteps) // config.get("evaluations", 4)))
@@ -66,6 +69,16 @@ def run_trial(config):
               env_kwargs=config.get("env_kwargs"), threads=int(config["cpus"]), on_evaluation=report,
               checkpoint_freq=config.get("checkpoint_freq"), backend=config.get("backend", "sb3"))
     tune.report({**final_evaluation(run), "trial_wall_s": time.time() - started, "run_dir": str(run)})
+
+
+def finished(run):
+    """Whether a run directory holds a finished training run (`train_time.txt` is train()'s last file)."""
+    return (Path(run) / "train_time.txt").exists()
+
+
+def matrix_cells(args):
+    """The matrix sweep's trials: one (algo, env_id, seed) per cell."""
+    return [{"algo": a, "env_id": e, "seed": s} for a in args.algos for e in args.envs for s in args.seeds]
 
 
 def flat(config):
@@ -95,15 +108,15 @@ def _space(algo):
     return {key: kinds[kind](*args) for key, (kind, *args) in SEARCH_SPACES[algo].items()}
 
 
-def make_tuner(args, out):
-    """The Tuner of a matrix sweep or a search (or the restored one with --resume)."""
+def make_tuner(args, out, cells=None):
+    """The Tuner of a search (the restored one with --resume) or of a matrix sweep over `cells`."""
     from ray import tune
     from ray.tune.schedulers import ASHAScheduler
     from ray.tune.search.optuna import OptunaSearch
 
     trainable = tune.with_resources(run_trial, {"cpu": args.cpus_per_trial})
     storage = str(out.resolve())
-    if args.resume:
+    if args.resume and args.optimize:
         return tune.Tuner.restore(str(out.resolve() / EXPERIMENT), trainable, resume_errored=True)
     common = {"out": storage, "timesteps": args.timesteps, "cpus": args.cpus_per_trial,
               "env_kwargs": json.loads(args.env_kwargs) if args.env_kwargs else None,
@@ -118,30 +131,49 @@ def make_tuner(args, out):
                                   max_t=args.timesteps, grace_period=max(1, args.timesteps // 4))
         tune_config = tune.TuneConfig(search_alg=searcher, scheduler=scheduler, num_samples=args.trials)
         return tune.Tuner(trainable, param_space=space, tune_config=tune_config, run_config=run_config)
-    matrix = [{"algo": a, "env_id": e, "seed": s} for a in args.algos for e in args.envs for s in args.seeds]
-    space = {**common, "run": tune.grid_search(matrix)}
+    space = {**common, "run": tune.grid_search(cells)}
     return tune.Tuner(trainable, param_space=space, run_config=run_config)
 
 
-def summarize(results, out):
-    """DIR/sweep.json: every trial with its status, final evaluation and wall-clock."""
-    rows = []
+def summarize(results, out, kept=()):
+    """DIR/sweep.json: every trial with its status, final evaluation and wall-clock; `kept` rows (the finished
+    runs a resumed matrix sweep did not schedule) first. A trial whose run directory is finished is TERMINATED
+    with the run's final evaluation, whatever Tune last heard from it."""
+    rows = list(kept)
     for result in results:
         if result.config is None:               # a trial an interrupt left unstarted
             continue
         config = flat(result.config)
         metrics = result.metrics or {}
-        status = "ERROR" if result.error else "TERMINATED" if metrics.get("done") else "INCOMPLETE"
-        rows.append({"trial": trial_dir(config, metrics.get("trial_id")), "status": status,
-                     "algo": config["algo"], "env_id": config["env_id"], "seed": config["seed"],
-                     "node_ip": metrics.get("node_ip"),
-                     "eval_mean_reward": metrics.get("eval_mean_reward"),
-                     "best_eval_mean_reward": metrics.get("best_eval_mean_reward"),
-                     "timesteps": metrics.get("timesteps"), "wall_s": metrics.get("time_total_s"),
-                     "overrides": {k: v for k, v in (config.get("overrides") or {}).items()},
-                     "error": None if result.error is None else str(result.error)[:500]})
+        name = trial_dir(config, metrics.get("trial_id"))
+        done = metrics.get("done") or finished(out / name)
+        status = "ERROR" if result.error else "TERMINATED" if done else "INCOMPLETE"
+        rows.append(row(name, status, config, metrics, out, result.error))
     (out / "sweep.json").write_text(json.dumps(rows, indent=1, default=str))
     return rows
+
+
+def row(name, status, config, metrics, out, error=None):
+    """One trial's sweep.json row; a finished run's evaluations are read from its directory."""
+    if finished(out / name):
+        metrics = {**metrics, **final_evaluation(out / name)}
+    return {"trial": name, "status": status, "algo": config["algo"], "env_id": config["env_id"],
+            "seed": config["seed"], "node_ip": metrics.get("node_ip"),
+            "eval_mean_reward": metrics.get("eval_mean_reward"),
+            "best_eval_mean_reward": metrics.get("best_eval_mean_reward"),
+            "timesteps": metrics.get("timesteps"), "wall_s": metrics.get("wall_s", metrics.get("time_total_s")),
+            "overrides": {k: v for k, v in (config.get("overrides") or {}).items()},
+            "error": None if error is None else str(error)[:500]}
+
+
+def kept_rows(cells, out):
+    """The rows of the matrix cells whose run directory is finished, as the previous sweep.json had them
+    (node and wall-clock), their evaluations read again from the run."""
+    path = out / "sweep.json"
+    previous = {r["trial"]: r for r in json.loads(path.read_text())} if path.exists() else {}
+    names = [run_name(c["algo"], c["env_id"], c["seed"]) for c in cells]
+    return [row(name, "TERMINATED", cell, previous.get(name, {}), out)
+            for name, cell in zip(names, cells) if finished(out / name)]
 
 
 def write_best_yaml(results, args, out):
@@ -170,7 +202,8 @@ def parse(argv=None):
     parser.add_argument("--out", type=Path, required=True, help="sweep directory (shared storage on a cluster)")
     parser.add_argument("--address", help="HOST:PORT of a running Ray cluster (default: a local runtime)")
     parser.add_argument("--node-ip", help="this machine's address for Ray (tests: 127.0.0.1)")
-    parser.add_argument("--resume", action="store_true", help="continue the sweep in --out; finished trials stay")
+    parser.add_argument("--resume", action="store_true", help="continue the sweep in --out (the same "
+                        "command): finished runs stay, unfinished ones resume from their checkpoints")
     parser.add_argument("--cpus-per-trial", type=int, default=1, help="CPUs per trial, also its torch threads")
     parser.add_argument("--checkpoint-freq", type=int, help="steps between a trial's checkpoints")
     parser.add_argument("--backend", choices=BACKENDS, default="sb3", help="sb3 (torch) or sbx (JAX), as train.py's")
@@ -202,8 +235,14 @@ def main(argv=None):
         init["_node_ip_address"] = args.node_ip
     ray.init(**init, log_to_driver=False)
     try:
-        results = make_tuner(args, out).fit()
-        rows = summarize(results, out)
+        kept, cells = [], None
+        if not args.optimize:
+            cells = matrix_cells(args)
+            if args.resume:
+                kept = kept_rows(cells, out)
+                cells = [c for c in cells if not finished(out / run_name(c["algo"], c["env_id"], c["seed"]))]
+        results = make_tuner(args, out, cells).fit() if args.optimize or cells else []
+        rows = summarize(results, out, kept)
         done = sum(r["status"] == "TERMINATED" for r in rows)
         print(f"{done} of {len(rows)} trials finished; {out / 'sweep.json'}")
         if args.optimize and done:

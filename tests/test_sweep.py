@@ -119,6 +119,19 @@ def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, tmp_path):
     assert all((r / "final_model.zip").exists() for r in runs)
 
 
+def test_resume_schedules_only_the_unfinished_cells(cluster, tmp_path):
+    """--resume trusts the run directories: a finished cell is not started again (its row kept, node and all),
+    an unfinished one (here a seed added to the command) trains."""
+    first = run_sweep(cluster, tmp_path, "--algos", "ppo", "--envs", HEADING, "--seeds", "0", "--timesteps", "2048")
+    rows = run_sweep(cluster, tmp_path, "--algos", "ppo", "--envs", HEADING, "--seeds", "0", "1", "--timesteps",
+                     "2048", "--resume")
+    assert [(r["trial"], r["status"]) for r in rows] == [("ppo_heading_seed0", "TERMINATED"),
+                                                          ("ppo_heading_seed1", "TERMINATED")]
+    assert rows[0] == first[0] and rows[0]["node_ip"] == LOOPBACK
+    assert attempts(tmp_path / "ppo_heading_seed0") == 1 and attempts(tmp_path / "ppo_heading_seed1") == 1
+    assert rows[1]["timesteps"] >= 2048 and (tmp_path / "ppo_heading_seed1" / "final_model.zip").exists()
+
+
 def test_search_writes_a_yaml_that_train_reads(cluster, tmp_path):
     from agents.training import load_hyperparams
 
