@@ -81,6 +81,11 @@ def matrix_cells(args):
     return [{"algo": a, "env_id": e, "seed": s} for a in args.algos for e in args.envs for s in args.seeds]
 
 
+def cell_name(cell):
+    """A matrix cell's run directory name."""
+    return run_name(cell["algo"], cell["env_id"], cell["seed"])
+
+
 def flat(config):
     """A trial's config with a matrix trial's grid value (algo, env_id, seed) at the top level."""
     return {**config, **config.get("run", {})}
@@ -89,7 +94,7 @@ def flat(config):
 def trial_dir(config, trial_id):
     """The run directory of a trial under the sweep directory: train.py's `<algo>_<task>_seed<k>`
     (search trials, which share algo, env and seed, add their trial id under `trials/`)."""
-    name = run_name(config["algo"], config["env_id"], config["seed"])
+    name = cell_name(config)
     return f"trials/{name}_{trial_id}" if config.get("search") else name
 
 
@@ -171,9 +176,8 @@ def kept_rows(cells, out):
     (node and wall-clock), their evaluations read again from the run."""
     path = out / "sweep.json"
     previous = {r["trial"]: r for r in json.loads(path.read_text())} if path.exists() else {}
-    names = [run_name(c["algo"], c["env_id"], c["seed"]) for c in cells]
-    return [row(name, "TERMINATED", cell, previous.get(name, {}), out)
-            for name, cell in zip(names, cells) if finished(out / name)]
+    return [row(cell_name(c), "TERMINATED", c, previous.get(cell_name(c), {}), out)
+            for c in cells if finished(out / cell_name(c))]
 
 
 def write_best_yaml(results, args, out):
@@ -240,7 +244,7 @@ def main(argv=None):
             cells = matrix_cells(args)
             if args.resume:
                 kept = kept_rows(cells, out)
-                cells = [c for c in cells if not finished(out / run_name(c["algo"], c["env_id"], c["seed"]))]
+                cells = [c for c in cells if not finished(out / cell_name(c))]
         results = make_tuner(args, out, cells).fit() if args.optimize or cells else []
         rows = summarize(results, out, kept)
         done = sum(r["status"] == "TERMINATED" for r in rows)
