@@ -147,12 +147,15 @@ def _paths(directory, steps):
 
 
 def save_checkpoint(model, directory):
-    """Model, normalisation, replay buffer and the exact training state (env + RNGs)."""
+    """Model, normalisation, replay buffer and the exact training state (env + RNGs). The model file appears
+    last (written under another name, then renamed): a run killed mid-checkpoint leaves no model file that
+    `latest_checkpoint` would pick with its other files missing."""
     import torch
 
     paths = _paths(directory, model.num_timesteps)
     Path(directory).mkdir(parents=True, exist_ok=True)
-    model.save(paths["model"])
+    partial = paths["model"].with_name(paths["model"].name + ".partial")
+    model.save(partial)
     venv = model.get_env()
     venv.save(paths["vecnormalize"])
     if hasattr(model, "replay_buffer") and model.replay_buffer is not None:
@@ -165,6 +168,7 @@ def save_checkpoint(model, directory):
              "numpy_rng": np.random.get_state()}  # noqa: NPY002  (SB3 seeds the legacy global RNG)
     with open(paths["state"], "wb") as fh:
         pickle.dump(state, fh)
+    os.replace(partial, paths["model"])
     return paths["model"]
 
 

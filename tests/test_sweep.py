@@ -77,6 +77,8 @@ def test_matrix_sweep_writes_every_run_directory_and_metrics(cluster, tmp_path):
 
 
 def test_a_node_removed_mid_sweep_loses_no_trial(cluster, tmp_path):
+    from agents.training import latest_checkpoint
+
     extra = cluster.add_node(num_cpus=1, node_ip_address=LOOPBACK)
     cluster.wait_for_nodes()
     proc = subprocess.Popen(sweep_command(cluster, tmp_path, "--algos", "ppo", "--envs", HEADING, "--seeds",
@@ -84,10 +86,11 @@ def test_a_node_removed_mid_sweep_loses_no_trial(cluster, tmp_path):
                             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env={**os.environ, "PYTHONPATH": str(ROOT)})
     runs = [tmp_path / f"ppo_heading_seed{s}" for s in range(3)]
-    deadline = time.time() + 90
-    while not all((r / "attempts.txt").exists() for r in runs) and time.time() < deadline:
-        time.sleep(0.2)
-    time.sleep(3.0)                                   # all three trials are training, one on each node
+    deadline = time.time() + 300
+    # every trial has checkpointed (so all three are training, one on each node) and none has finished
+    while not all(latest_checkpoint(r) for r in runs) and time.time() < deadline:
+        time.sleep(0.1)
+    assert not any((r / "train_time.txt").exists() for r in runs)
     cluster.remove_node(extra)
     _, err = proc.communicate(timeout=600)
     assert proc.returncode == 0, err[-3000:]

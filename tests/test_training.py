@@ -41,6 +41,28 @@ def test_training_writes_models_logs_and_checkpoints(tmp_path):
     assert list((run / "checkpoints").glob("rl_model_500_steps.zip"))
 
 
+def test_a_run_killed_mid_checkpoint_resumes_from_the_last_whole_one(tmp_path, monkeypatch):
+    from agents import training
+
+    calls = []
+
+    def dies_on_the_second_checkpoint(venv):        # after the model's file is written, before the state's
+        calls.append(1)
+        if len(calls) == 2:
+            raise MemoryError("killed")
+        return monitor_state(venv)
+
+    monitor_state = training._monitor_state
+    monkeypatch.setattr(training, "_monitor_state", dies_on_the_second_checkpoint)
+    with pytest.raises(MemoryError):
+        train("sac", timesteps=1200, n_envs=1, output=tmp_path / "run", progress_bar=False, checkpoint_freq=500,
+              overrides={"learning_starts": 100})
+    checkpoints = tmp_path / "run" / "checkpoints"
+    assert training.latest_checkpoint(tmp_path / "run") == checkpoints / "rl_model_500_steps.zip"
+    assert not (checkpoints / "rl_model_1000_steps.zip").exists()
+    assert (checkpoints / "rl_model_state_500_steps.pkl").exists()
+
+
 def test_resume_continues_like_an_uninterrupted_run(tmp_path):
     import torch
     from stable_baselines3 import SAC
