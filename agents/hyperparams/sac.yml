@@ -7,9 +7,9 @@
 # returns (plateau near -400, 3-step returns near -290), 5-step returns, 256 x 256 at 3e-4 with
 # tau 0.005, 8 envs.
 Parafoil9DOF-Heading-v0: &defaults
-  # heading: at 0.5M the seeds' mean still rose; at 1M seeds 0, 1, 3 are flat from about 0.6M, 2 and 4 gain
-  # 5-15 per 0.2M at the end (docs/TRAINING.md)
-  n_timesteps: 1000000
+  # heading: at 0.5M the seeds' mean still rose; at 1M two seeds still gained 5-15 per 0.2M; at 1.5M every
+  # seed is within about 10 of flat over the last 0.4M (docs/TRAINING.md)
+  n_timesteps: 1500000
   n_envs: 16
   policy: MlpPolicy
   train_on: benchmark

@@ -34,7 +34,7 @@ hyperparameters:
   n_envs: 16
   n_eval_episodes: 16
   n_steps: 3
-  n_timesteps: 1000000
+  n_timesteps: 1500000
   normalize:
     norm_obs: true
     norm_reward: false
@@ -48,4 +48,4 @@ hyperparameters:
   train_on: benchmark
 n_envs: 16
 seed: 0
-timesteps: 1000000
+timesteps: 1500000
