@@ -112,7 +112,7 @@ def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, tmp_path):
         time.sleep(0.1)
     finished = {r: (r / "final_model.zip").stat().st_mtime for r in runs if (r / "train_time.txt").exists()}
     time.sleep(2.0)                                   # they report to Tune; the third trial is starting
-    proc.send_signal(signal.SIGINT)                   # Ctrl-C: Tune stops and saves the experiment
+    proc.send_signal(signal.SIGINT)                   # Ctrl-C: Tune stops the trials
     proc.communicate(timeout=120)
     assert 1 <= len(finished) < 3 and not all((r / "final_model.zip").exists() for r in runs)
     rows = run_sweep(cluster, tmp_path, *args, "--resume")
