@@ -17,7 +17,8 @@ alternating every `s_turn_period_s`). The heading loop (NDI, `baselines.ndi`) fl
 courses, crab-corrected for the wind. At `flare_height_m` of payload height the brakes go to
 `flare_brake` (the flare); with `flare_timing="model"` that height is chosen in the speed-up by
 shooting too: the candidate flare height whose predicted touchdown is slowest (docs/GUIDANCE.md
-measures both).
+measures both). With `plant="identified"` it plans with the plant it identifies in flight
+(`baselines.plant_identification`) from a bank over `plant_ranges`; NDI keeps the nominal model.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ import math
 import numpy as np
 
 from baselines.glide_polar import glide_polar
+from baselines.plant_identification import PlantBank, PlantIdentifier
 from baselines.policies import EnginePolicy, downwind_direction, heading_for_course, orbit_heading
 from baselines.touchdown import TouchdownPredictor
 from parafoil_env.envs.core import rotate_heading
@@ -49,8 +51,11 @@ class PrecisionLandingPolicy(EnginePolicy):
                  s_turn_deg=60.0, s_turn_period_s=12.0, turn_radius_m=33.0, efficiency_tau_s=8.0,
                  gust_penalty=0.11, speed_up_m=25.0, predict_below_m=150.0, predict_period_s=1.0,
                  predict_gust_scale=2.0, flare_timing="model", flare_search_m=(2.0, 10.0, 0.25), flare_period_s=0.25,
-                 plant="nominal"):
-        super().__init__(env, variant, wind, plant)
+                 plant="nominal", plant_ranges=None, bank_size=64):
+        identified = plant == "identified"
+        if identified != (plant_ranges is not None):
+            raise ValueError("plant='identified' needs plant_ranges (and plant_ranges needs plant='identified')")
+        super().__init__(env, variant, wind, "nominal" if identified else plant)
         self.final_leg_m, self.min_leg_m = final_leg_m, min_leg_m
         self.loiter_radius_m, self.plan_brake = loiter_radius_m, plan_brake
         self.turn_rate, self.turn_sink, self.margin_m = turn_rate, turn_sink, margin_m
@@ -89,6 +94,8 @@ class PrecisionLandingPolicy(EnginePolicy):
         self.flare_heights = np.arange(lo, hi + 0.5 * step, step)
         self.flare_every = max(1, round(flare_period_s / self.engine.dt))
         self.flare_at = np.full(n, self.predictor.flare_height_m)     # -1 without a flare
+        self.identifier = (PlantIdentifier(PlantBank(self.engine.sim.model, plant_ranges, bank_size), n, self.engine.dt)
+                           if identified else None)
 
     def _planning_for(self, model):
         """(glide polar, touchdown predictor) of a model, cached by its parameters."""
@@ -101,6 +108,9 @@ class PrecisionLandingPolicy(EnginePolicy):
     def start_episode(self, i):
         if self.plant_known:
             self.row_planning[i] = self._planning_for(self.engine.sim.row_models[i])
+        if self.identifier is not None:
+            self.identifier.restart(i)
+            self.row_planning[i] = self.polar, self.predictor = self._planning_for(self.engine.sim.model)
         self.phase[i] = HOMING
         self.efficiency[i] = 1.0
         self.leg[i] = self.final_leg_m
@@ -183,6 +193,9 @@ class PrecisionLandingPolicy(EnginePolicy):
         e = self.engine
         x, wind, target = e.sim.X[i], self.wind(i), e.target(i)
         height = e.metric("payload_height_m")[i]
+        if self.identifier is not None:
+            best = self.identifier.update(i, x, e.sim.B[i, 0], wind)
+            self.row_planning[i] = self._planning_for(self.identifier.bank.models[best])
         self.polar, self.predictor = self.row_planning[i]
         self._learn_efficiency(i, x, wind)
         gust_sigma = self.estimator.gust_sigma(i)

@@ -8,6 +8,7 @@ import parafoil_env  # noqa: F401
 from baselines.glide_polar import glide_polar
 from baselines.landing import PrecisionLandingPolicy
 from baselines.ndi import NDIController
+from baselines.plant_identification import PlantBank, PlantIdentifier
 from baselines.touchdown import TouchdownPredictor
 from baselines.wind_estimate import WindEstimator, measure
 from parafoil_env import ParafoilModel
@@ -15,6 +16,7 @@ from parafoil_env.dynamics import wrap_angle
 from parafoil_env.envs.core import Simulator, glide_trim
 from parafoil_env.envs.engine import actions_from_brakes
 from parafoil_env.envs.tasks.base import payload_height_and_velocity
+from parafoil_env.trim import find_trim
 
 LANDING = "Parafoil9DOF-LandingZone-v0"
 
@@ -159,3 +161,41 @@ def test_final_turns_back_through_its_course_not_round_the_back():
     # small errors are the heading loop's own
     assert turn(rad(30.0), rad(50.0), rad(40.0)) == pytest.approx(rad(50.0))
     assert turn(rad(175.0), rad(-170.0), rad(180.0)) - rad(175.0) == pytest.approx(rad(15.0))
+
+
+def test_plant_identification_finds_the_candidate_that_glides_as_measured():
+    model = ParafoilModel()
+    bank = PlantBank(model, {"payload_mass": (110.0, 160.0), "drag_scale": (0.95, 1.10)}, size=4)
+    assert bank.models[0] is model and len({m.params for m in bank.models}) == 4
+    identifier = PlantIdentifier(bank, n=2, dt=0.1, settle_s=1.0)
+    flown, wind = bank.models[2], np.array([2.0, -1.0, 0.0])
+    x = next(t for t in find_trim(flown, 0.0) if t.stable).state.copy()
+    x[15:18] += wind                                      # the trim is air-relative; GPS sees the wind too
+    turning = x.copy()
+    turning[14] = 0.2
+    for _ in range(5):
+        assert identifier.update(0, x, 0.0, wind) == 2    # the steady glide matches candidate 2's polar only
+        identifier.update(1, turning, 0.0, wind)          # in a turn nothing is measured: the nominal plant
+    assert identifier.measured[0] == 5 and identifier.best(1) == 0 and identifier.measured[1] == 0
+    for _ in range(20):                                   # a brake step: the glide lags, nothing is measured
+        identifier.update(0, x, 0.5, wind)
+    assert identifier.measured[0] == 5
+    identifier.restart(0)
+    assert identifier.best(0) == 0
+
+
+def test_precision_landing_with_the_plant_identified_plans_with_the_nearest_candidate():
+    light = {"payload_mass": (108.0, 108.0)}
+    env = gym.make_vec(LANDING, num_envs=1, autoreset_mode="SAME_STEP", frame_skip=5, domain_randomization=light)
+    obs, _ = env.reset(seed=3)
+    policy = PrecisionLandingPolicy(env, plant="identified", plant_ranges={"payload_mass": (100.0, 160.0)}, bank_size=4)
+    masses = [m.params.payload_mass for m in policy.identifier.bank.models]
+    while policy.identifier.measured[0] < 100:           # 10 s of quasi-steady straight flight
+        obs, *_ = env.step(policy.predict(obs)[0])
+    nearest = int(np.argmin(np.abs(np.array(masses) - 108.0)))
+    assert nearest != 0 and policy.identifier.best(0) == nearest
+    assert policy.row_planning[0][1].model is policy.identifier.bank.models[nearest]
+    with pytest.raises(ValueError, match="plant_ranges"):
+        PrecisionLandingPolicy(env, plant="identified")
+    with pytest.raises(ValueError, match="unknown plant ranges"):
+        PlantBank(ParafoilModel(), {"wing_area": (1.0, 2.0)})
