@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from parafoil_env.trim import find_trim
+from parafoil_env.trim import find_trim, make_trim, polish_trim
 
 PRE_STALL_BRAKES = np.round(np.arange(0.0, 0.701, 0.05), 2)
 
@@ -27,6 +27,7 @@ class GlidePolar:
     sink: np.ndarray
     full_brake_airspeed_h: float
     full_brake_sink: float
+    states: np.ndarray = None      # (brakes + 1, 18): the trims, the full brake's last (a start for a nearby plant's)
 
     def glide_ratio(self, tailwind):
         """Ground distance per height at each brake level with a tailwind (m/s, negative: headwind)."""
@@ -50,16 +51,28 @@ class GlidePolar:
 _POLARS: dict = {}
 
 
-def glide_polar(model):
-    """The glide polar of `model` (cached by parameter set)."""
+def stable_trim(model, delta_s, guess, post_stall):
+    """The stable trim at `delta_s`: Newton from `guess` (the same branch of a nearby plant) when it
+    converges to a stable trim, else the search over alpha (`find_trim`) on the pre-stall branch, or
+    the post-stall one."""
+    if guess is not None:
+        trim = make_trim(model, polish_trim(model, guess, (delta_s, 0.0)), (delta_s, 0.0))
+        if trim.residual < 1e-9 and trim.stable:
+            return trim
+    stable = [t for t in find_trim(model, delta_s) if t.stable]
+    return stable[-1] if post_stall else stable[0]
+
+
+def glide_polar(model, near=None):
+    """The glide polar of `model` (cached by parameter set); `near`: the polar of a nearby plant, whose
+    trims start the Newton iterations (a plant bank's candidates: far cheaper than the search)."""
     polar = _POLARS.get(model.params)
     if polar is None:
-        rows = []
-        for ds in PRE_STALL_BRAKES:
-            trim = next(t for t in find_trim(model, float(ds)) if t.stable)      # the pre-stall branch
-            rows.append((math.hypot(trim.state[15], trim.state[16]), trim.state[17]))
-        full = [t for t in find_trim(model, 1.0) if t.stable][-1]                 # post-stall
-        h, s = np.array(rows).T
-        polar = _POLARS[model.params] = GlidePolar(PRE_STALL_BRAKES, h, s, math.hypot(full.state[15], full.state[16]),
-                                                   float(full.state[17]))
+        brakes = [*PRE_STALL_BRAKES, 1.0]
+        trims = [stable_trim(model, float(ds), None if near is None else near.states[k], ds == 1.0)
+                 for k, ds in enumerate(brakes)]
+        states = np.array([t.state for t in trims])
+        h = np.array([math.hypot(x[15], x[16]) for x in states])
+        s = states[:, 17]
+        polar = _POLARS[model.params] = GlidePolar(PRE_STALL_BRAKES, h[:-1], s[:-1], float(h[-1]), float(s[-1]), states)
     return polar

@@ -38,7 +38,8 @@ class PlantBank:
             raise ValueError(f"plant ranges need finite (low, high) with low <= high, got {ranges!r}")
         draws = qmc.scale(qmc.Halton(len(names), seed=seed).random(size - 1), lo, hi) if names else []
         self.models = [model] + [self._candidate(model, dict(zip(names, d, strict=True))) for d in draws]
-        self.polars = [glide_polar(m) for m in self.models]
+        nominal = glide_polar(model)
+        self.polars = [nominal] + [glide_polar(m, near=nominal) for m in self.models[1:]]
         brakes = self.polars[0].brakes
         self.brakes = brakes
         self.airspeed_h = np.array([p.airspeed_h for p in self.polars])      # (K, brakes)

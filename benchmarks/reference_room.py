@@ -9,9 +9,12 @@ guidance) is flown in each condition and beside it with what makes that conditio
 in `wind+turbulence` and `strong` the turbulence (the steady wind kept), in `mismatch` the model error
 (`plant="known"`: NDI inverts each episode's own plant and the landing guidance plans with it). The
 paired per-scenario difference is what the condition costs the reference; a controller that undid all
-of it would score about the oracle's IQM. Printed beside the stored rows (`--results`): the reference's
-interval, whose lower end a learner's whole interval must lie below to count as better, and the
-learners' IQMs.
+of it would score about the oracle's IQM. On landing, a third column: the guidance that identifies the
+plant in flight from its own sensors (`plant="identified"`, `baselines.plant_identification`, a bank over
+the `mismatch` ranges), in every condition, and its paired mean difference from the reference: how much
+of the room an analytic adaptation takes without an oracle (and what it costs where the plant is the
+nominal one). Printed beside the stored rows (`--results`): the reference's interval, whose lower end a
+learner's whole interval must lie below to count as better, and the learners' IQMs.
 """
 
 import argparse
@@ -21,7 +24,8 @@ from pathlib import Path
 import numpy as np
 
 from agents.benchmark import BASE_SEED, PRIMARY, iqm_ci, reference_name, score
-from agents.evaluation import CONDITIONS, REFERENCES, evaluate
+from agents.evaluation import CONDITIONS, MISMATCH, REFERENCES, evaluate
+from baselines.landing import PrecisionLandingPolicy
 from parafoil_env.envs import ENV_IDS, task_for
 
 EASIER = {   # condition -> (what is taken away, the env options, the reference's plant)
@@ -30,12 +34,20 @@ EASIER = {   # condition -> (what is taken away, the env options, the reference'
     "mismatch": ("plant known", CONDITIONS["mismatch"], "known"),
 }
 
+# task -> (label, the reference adapting to the plant from its sensors)
+ADAPTED = {"landing_zone": ("plant identified",
+                            lambda env: PrecisionLandingPolicy(env, plant="identified", plant_ranges=MISMATCH))}
+
+
+def scores(env_id, condition, make_controller, n, base_seed):
+    """A controller's per-scenario primary score in a condition (a name of `CONDITIONS` or env options)."""
+    task = task_for(env_id).name
+    return score(evaluate(env_id, make_controller, condition, n, base_seed), PRIMARY[task], task)
+
 
 def reference_scores(env_id, condition, plant, n, base_seed):
-    """The reference's per-scenario primary score in a condition (a name of `CONDITIONS` or env options)."""
-    task = task_for(env_id).name
-    rows = evaluate(env_id, lambda env: REFERENCES[task][1](env, plant), condition, n, base_seed)
-    return score(rows, PRIMARY[task], task)
+    """The reference's per-scenario primary score in a condition, its NDI and guidance on `plant`."""
+    return scores(env_id, condition, lambda env: REFERENCES[task_for(env_id).name][1](env, plant), n, base_seed)
 
 
 def fmt(iqm, lo, hi):
@@ -48,9 +60,11 @@ def room_table(env_id, stored, n, base_seed):
     task = task_for(env_id).name
     reference = reference_name(env_id)
     algos = sorted({a for c in CONDITIONS for a in stored[f"{env_id}|{c}"]["rl"]})
+    adapted = ADAPTED.get(task)
+    extra = [f"{adapted[0]} (paired mean difference)"] if adapted else []
     lines = [f"{env_id}: {PRIMARY[task]} IQM [95 % interval] over the test scenarios (seeds {base_seed}...)", "",
              f"| condition | {reference} | the same, the condition's difficulty taken away | paired mean cost | "
-             + " | ".join(algos) + " |", "|---|---|---|---|" + "---|" * len(algos)]
+             + " | ".join(extra + algos) + " |", "|---|---|---|---|" + "---|" * (len(extra) + len(algos))]
     for condition in CONDITIONS:
         hard = reference_scores(env_id, condition, "nominal", n, base_seed)
         entry = stored[f"{env_id}|{condition}"]
@@ -64,6 +78,9 @@ def room_table(env_id, stored, n, base_seed):
             cells += [f"{label}: {fmt(*iqm_ci([easy]))}", f"{np.mean(hard - easy):+.3g}"]
         else:
             cells += ["-", "-"]
+        if adapted:
+            own = scores(env_id, condition, adapted[1], n, base_seed)
+            cells.append(f"{fmt(*iqm_ci([own]))} ({np.mean(own - hard):+.3g})")
         cells += [f"{entry['rl'][a]['iqm']:.3g}" if a in entry["rl"] else "-" for a in algos]
         lines.append(f"| {condition} | " + " | ".join(cells) + " |")
     return lines

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import parafoil_env  # noqa: F401
-from baselines.glide_polar import glide_polar
+from baselines.glide_polar import glide_polar, stable_trim
 from baselines.landing import PrecisionLandingPolicy
 from baselines.ndi import NDIController
 from baselines.plant_identification import PlantBank, PlantIdentifier
@@ -167,6 +167,9 @@ def test_plant_identification_finds_the_candidate_that_glides_as_measured():
     model = ParafoilModel()
     bank = PlantBank(model, {"payload_mass": (110.0, 160.0), "drag_scale": (0.95, 1.10)}, size=4)
     assert bank.models[0] is model and len({m.params for m in bank.models}) == 4
+    for k, brake in ((5, 0.25), (-1, 1.0)):            # a candidate's trims, from the nominal's: the search's
+        searched = stable_trim(bank.models[3], brake, None, post_stall=brake == 1.0).state
+        assert np.allclose(bank.polars[3].states[k], searched, rtol=0, atol=1e-9)
     identifier = PlantIdentifier(bank, n=2, dt=0.1, settle_s=1.0)
     flown, wind = bank.models[2], np.array([2.0, -1.0, 0.0])
     x = next(t for t in find_trim(flown, 0.0) if t.stable).state.copy()
