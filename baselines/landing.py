@@ -193,12 +193,12 @@ class PrecisionLandingPolicy(EnginePolicy):
         e = self.engine
         x, wind, target = e.sim.X[i], self.wind(i), e.target(i)
         height = e.metric("payload_height_m")[i]
+        gust_sigma = self.estimator.gust_sigma(i)
         if self.identifier is not None:
-            best = self.identifier.update(i, x, e.sim.B[i, 0], wind)
+            best = self.identifier.update(i, x, e.sim.B[i, 0], wind, gust_sigma)
             self.row_planning[i] = self._planning_for(self.identifier.bank.models[best])
         self.polar, self.predictor = self.row_planning[i]
         self._learn_efficiency(i, x, wind)
-        gust_sigma = self.estimator.gust_sigma(i)
         self._efficiency = min(self.efficiency[i], 1.0 - self.gust_penalty * gust_sigma)
         gust_margin = self._gust_margin(gust_sigma)
         if self.phase[i] == HOMING and not self.returning[i]:    # the EMP is fixed from the loiter on

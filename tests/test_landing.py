@@ -170,19 +170,24 @@ def test_plant_identification_finds_the_candidate_that_glides_as_measured():
     for k, brake in ((5, 0.25), (-1, 1.0)):            # a candidate's trims, from the nominal's: the search's
         searched = stable_trim(bank.models[3], brake, None, post_stall=brake == 1.0).state
         assert np.allclose(bank.polars[3].states[k], searched, rtol=0, atol=1e-9)
-    identifier = PlantIdentifier(bank, n=2, dt=0.1, settle_s=1.0)
+    identifier = PlantIdentifier(bank, n=3, dt=0.1, settle_s=1.0)
     flown, wind = bank.models[2], np.array([2.0, -1.0, 0.0])
     x = next(t for t in find_trim(flown, 0.0) if t.stable).state.copy()
     x[15:18] += wind                                      # the trim is air-relative; GPS sees the wind too
     turning = x.copy()
     turning[14] = 0.2
-    for _ in range(5):
-        assert identifier.update(0, x, 0.0, wind) == 2    # the steady glide matches candidate 2's polar only
+    for step in range(100):                               # 10 s of steady glide
+        best = identifier.update(0, x, 0.0, wind)
         identifier.update(1, turning, 0.0, wind)          # in a turn nothing is measured: the nominal plant
-    assert identifier.measured[0] == 5 and identifier.best(1) == 0 and identifier.measured[1] == 0
-    for _ in range(20):                                   # a brake step: the glide lags, nothing is measured
+        identifier.update(2, x, 0.0, wind, gust_sigma=1.0)  # nor in turbulence
+        if step < 9:                                      # not yet steady for 1 s
+            assert best == 0 and identifier.measured[0] == 0
+    assert identifier.best(0) == 2 and identifier.measured[0] > 80     # only candidate 2's polar fits
+    assert identifier.best(1) == 0 and identifier.measured[1] == 0 and identifier.measured[2] == 0
+    measured = identifier.measured[0]
+    for _ in range(9):                                    # a brake step: the glide lags, nothing is measured
         identifier.update(0, x, 0.5, wind)
-    assert identifier.measured[0] == 5
+    assert identifier.measured[0] == measured
     identifier.restart(0)
     assert identifier.best(0) == 0
 
