@@ -171,13 +171,20 @@ def row(name, status, config, metrics, out, error=None):
             "error": None if error is None else str(error)[:500]}
 
 
-def kept_rows(cells, out):
-    """The rows of the matrix cells whose run directory is finished, as the previous sweep.json had them
-    (node and wall-clock), their evaluations read again from the run."""
+def split_finished(cells, out):
+    """A resumed matrix sweep's (kept rows, cells to run): the rows of the cells whose run directory is
+    finished, as the previous sweep.json had them (node and wall-clock), their evaluations read again from
+    the run; the other cells."""
     path = out / "sweep.json"
     previous = {r["trial"]: r for r in json.loads(path.read_text())} if path.exists() else {}
-    return [row(cell_name(c), "TERMINATED", c, previous.get(cell_name(c), {}), out)
-            for c in cells if finished(out / cell_name(c))]
+    kept, unfinished = [], []
+    for cell in cells:
+        name = cell_name(cell)
+        if finished(out / name):
+            kept.append(row(name, "TERMINATED", cell, previous.get(name, {}), out))
+        else:
+            unfinished.append(cell)
+    return kept, unfinished
 
 
 def write_best_yaml(results, args, out):
@@ -243,8 +250,7 @@ def main(argv=None):
         if not args.optimize:
             cells = matrix_cells(args)
             if args.resume:
-                kept = kept_rows(cells, out)
-                cells = [c for c in cells if not finished(out / cell_name(c))]
+                kept, cells = split_finished(cells, out)
         results = make_tuner(args, out, cells).fit() if args.optimize or cells else []
         rows = summarize(results, out, kept)
         done = sum(r["status"] == "TERMINATED" for r in rows)
