@@ -172,6 +172,17 @@ def save_checkpoint(model, directory):
     return paths["model"]
 
 
+def remove_unfinished_checkpoints(directory):
+    """Delete what a run killed mid-checkpoint left (`save_checkpoint` renames the model file last): each
+    `.zip.partial` and, where no whole model file of that step exists, the step's other files (a resumed
+    or restarted run starts from a clean checkpoint folder)."""
+    for partial in Path(directory).glob("rl_model_*_steps.zip.partial"):
+        paths = _paths(directory, int(CHECKPOINT.search(partial.name[: -len(".partial")]).group(1)))
+        leftovers = [] if paths["model"].exists() else [paths[k] for k in ("vecnormalize", "replay", "state")]
+        for path in [partial, *leftovers]:
+            path.unlink(missing_ok=True)
+
+
 def _jax_keys(model):
     """SBX's random keys (the algorithm's and its policy's exploration keys; none for SB3): a loaded
     model starts from its seed's key, so an exact resume puts them back."""
@@ -304,6 +315,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
                              **{k: v for k, v in normalize.items() if k not in ("norm_reward", "training")})
     model.set_logger(configure(str(run), ["csv", "tensorboard"] + (["stdout"] if verbose else [])))
     checkpoints = run / "checkpoints"
+    remove_unfinished_checkpoints(checkpoints)
     callbacks = CallbackList([
         EvalCallback(eval_venv, n_eval_episodes=n_eval, eval_freq=eval_freq, log_path=str(run),
                      best_model_save_path=str(run), deterministic=True, verbose=verbose,

@@ -61,6 +61,14 @@ def test_a_run_killed_mid_checkpoint_resumes_from_the_last_whole_one(tmp_path, m
     assert training.latest_checkpoint(tmp_path / "run") == checkpoints / "rl_model_500_steps.zip"
     assert not (checkpoints / "rl_model_1000_steps.zip").exists()
     assert (checkpoints / "rl_model_state_500_steps.pkl").exists()
+    left = {"rl_model_1000_steps.zip.partial", "rl_model_vecnormalize_1000_steps.pkl",
+            "rl_model_replay_buffer_1000_steps.pkl"}
+    assert left <= {p.name for p in checkpoints.iterdir()}
+    train("sac", timesteps=700, n_envs=1, output=tmp_path / "run", progress_bar=False, checkpoint_freq=10**6,
+          overrides={"learning_starts": 100}, resume=checkpoints / "rl_model_500_steps.zip")
+    assert sorted(p.name for p in checkpoints.iterdir()) == [
+        "rl_model_500_steps.zip", "rl_model_replay_buffer_500_steps.pkl", "rl_model_state_500_steps.pkl",
+        "rl_model_vecnormalize_500_steps.pkl"]
 
 
 def test_resume_continues_like_an_uninterrupted_run(tmp_path):
