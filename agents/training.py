@@ -37,6 +37,7 @@ HYBRID_KEYS = {"_residual": "residual_scale", "_yawrate": "yaw_rate_max_deg"}
 BACKENDS = ("sb3", "sbx")
 EVAL_SEED_OFFSET = 10_000
 CHECKPOINT = re.compile(r"rl_model_(\d+)_steps\.zip$")
+PARTIAL = ".partial"  # a checkpoint's model file while the checkpoint is being written
 
 
 def algorithms(backend="sb3"):
@@ -154,7 +155,7 @@ def save_checkpoint(model, directory):
 
     paths = _paths(directory, model.num_timesteps)
     Path(directory).mkdir(parents=True, exist_ok=True)
-    partial = paths["model"].with_name(paths["model"].name + ".partial")
+    partial = paths["model"].with_name(paths["model"].name + PARTIAL)
     model.save(partial)
     venv = model.get_env()
     venv.save(paths["vecnormalize"])
@@ -176,10 +177,10 @@ def remove_unfinished_checkpoints(directory):
     """Delete what a run killed mid-checkpoint left (`save_checkpoint` renames the model file last): each
     `.zip.partial` and, where no whole model file of that step exists, the step's other files (a resumed
     or restarted run starts from a clean checkpoint folder)."""
-    for partial in Path(directory).glob("rl_model_*_steps.zip.partial"):
-        paths = _paths(directory, int(CHECKPOINT.search(partial.name[: -len(".partial")]).group(1)))
-        leftovers = [] if paths["model"].exists() else [paths[k] for k in ("vecnormalize", "replay", "state")]
-        for path in [partial, *leftovers]:
+    for partial in Path(directory).glob(f"rl_model_*_steps.zip{PARTIAL}"):
+        others = _paths(directory, int(CHECKPOINT.search(partial.stem).group(1)))
+        model = others.pop("model")
+        for path in [partial, *([] if model.exists() else others.values())]:
             path.unlink(missing_ok=True)
 
 
