@@ -250,7 +250,10 @@ def row(P, i):
     return i if P.shape[0] > 1 else 0
 
 
-@_inline
+# a compiled call, not inlined into Numba's IR: RK4's four stages each inlined the whole model, and the
+# kernels compiled in about 60 s each on a fresh install (4 s now); LLVM inlines the call itself, the
+# results are bit-identical and the step as fast (benchmarks/step_speed.py, docs/CHANGELOG.md 0.2.0)
+@_jit
 def derivative(x, ds, da, w, P, knots, coef, levels, out):
     """Write d(state)/dt into `out` (Eqs. 1-4); return the joint force Fc."""
     tb, tp, b1, b2, b3, b4, trig = eq4_rhs(x, ds, da, w, P, knots, coef, levels)
