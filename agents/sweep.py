@@ -59,7 +59,9 @@ def run_trial(config):
     if not finished(run):
         overrides = dict(config.get("overrides") or {})
         if timesteps is not None:
-            overrides.setdefault("eval_freq", max(1, int(timesteps) // config.get("evaluations", 4)))
+            entry = {**load_hyperparams(algo, env_id, config.get("hyperparams")), **overrides}
+            overrides.setdefault("eval_freq", max(1, steps_taken(algo, entry, timesteps)
+                                                  // config.get("evaluations", 4)))
 
         def report(steps, mean_reward):
             tune.report({"eval_mean_reward": mean_reward, "timesteps": steps})
@@ -69,6 +71,13 @@ def run_trial(config):
               env_kwargs=config.get("env_kwargs"), threads=int(config["cpus"]), on_evaluation=report,
               checkpoint_freq=config.get("checkpoint_freq"), backend=config.get("backend", "sb3"))
     tune.report({**final_evaluation(run), "trial_wall_s": time.time() - started, "run_dir": str(run)})
+
+
+def steps_taken(algo, entry, timesteps):
+    """The environment steps `train` takes for a budget: PPO learns in whole rollouts (n_envs x n_steps),
+    SAC in whole steps of its n_envs (SB3's `learn` stops at the first chunk reaching the budget)."""
+    chunk = int(entry.get("n_envs", 1)) * (int(entry.get("n_steps", 2048)) if algo.startswith("ppo") else 1)
+    return -(-int(timesteps) // chunk) * chunk
 
 
 def finished(run):

@@ -8,7 +8,9 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
+import yaml
 
 os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
 ray = pytest.importorskip("ray")
@@ -32,6 +34,17 @@ def cluster():
     c.shutdown()
 
 
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    """`--hyperparams` of the shipped PPO heading entry with 2 evaluation episodes instead of 16 (the
+    evaluations were most of a trial's time); the node-removal test keeps the shipped file."""
+    from agents.training import load_hyperparams
+
+    path = tmp_path_factory.mktemp("hyperparams") / "ppo.yml"
+    path.write_text(yaml.safe_dump({HEADING: {**load_hyperparams("ppo", HEADING), "n_eval_episodes": 2}}))
+    return ("--hyperparams", str(path))
+
+
 def sweep_command(cluster, out, *args):
     return [sys.executable, "-m", "agents.sweep", "--address", cluster.address, "--node-ip", LOOPBACK,
             "--out", str(out), *args]
@@ -48,12 +61,12 @@ def attempts(run):
     return len((run / "attempts.txt").read_text().splitlines())
 
 
-def test_a_local_sweep_starts_its_own_runtime_on_loopback(cluster, tmp_path):
+def test_a_local_sweep_starts_its_own_runtime_on_loopback(cluster, quick, tmp_path):
     """Without --address the sweep starts a runtime of its own even while another Ray instance runs here
     (Ray's default would join it), and `--node-ip 127.0.0.1` keeps it on loopback without the variable set."""
     env = {k: v for k, v in os.environ.items() if k != "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"}
     command = [sys.executable, "-m", "agents.sweep", "--algos", "ppo", "--envs", HEADING, "--seeds", "0",
-               "--timesteps", "2000", "--node-ip", LOOPBACK, "--out", str(tmp_path)]
+               "--timesteps", "2000", "--node-ip", LOOPBACK, "--out", str(tmp_path), *quick]
     proc = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=600,
                           env={**env, "PYTHONPATH": str(ROOT)})
     assert proc.returncode == 0, proc.stderr[-3000:]
@@ -61,10 +74,10 @@ def test_a_local_sweep_starts_its_own_runtime_on_loopback(cluster, tmp_path):
     assert [(r["status"], r["node_ip"]) for r in rows] == [("TERMINATED", LOOPBACK)]
 
 
-def test_matrix_sweep_writes_every_run_directory_and_metrics(cluster, tmp_path):
+def test_matrix_sweep_writes_every_run_directory_and_metrics(cluster, quick, tmp_path):
     from agents.benchmark import find_models
 
-    rows = run_sweep(cluster, tmp_path, "--algos", "ppo", "--envs", HEADING, "--seeds", "0", "1",
+    rows = run_sweep(cluster, tmp_path, *quick, "--algos", "ppo", "--envs", HEADING, "--seeds", "0", "1",
                      "--timesteps", "2048")
     assert [r["status"] for r in rows] == ["TERMINATED"] * 2
     assert {r["trial"] for r in rows} == {"ppo_heading_seed0", "ppo_heading_seed1"}
@@ -72,8 +85,12 @@ def test_matrix_sweep_writes_every_run_directory_and_metrics(cluster, tmp_path):
     for seed in (0, 1):
         run = tmp_path / f"ppo_heading_seed{seed}"
         assert (run / "final_model.zip").exists() and (run / "progress.csv").exists()
-    assert [label for label, _, _ in find_models(tmp_path, "ppo", HEADING, [0, 1], False)] == \
-        ["ppo-seed0", "ppo-seed1"]                       # the benchmark reads a sweep directly
+        # 4 evaluations over the one 8192-step rollout that a 2048-step PPO budget takes, not one per 512 steps
+        assert len(np.load(run / "evaluations.npz")["timesteps"]) == 4
+    # the benchmark reads a sweep directly (the final models: choosing on validation is test_training's)
+    assert find_models(tmp_path, "ppo", HEADING, [0, 1], False, checkpoint="final") == [
+        (f"ppo-seed{s}", tmp_path / f"ppo_heading_seed{s}" / "final_model.zip",
+         tmp_path / f"ppo_heading_seed{s}" / "vecnormalize.pkl") for s in (0, 1)]
 
 
 def test_a_node_removed_mid_sweep_loses_no_trial(cluster, tmp_path):
@@ -100,8 +117,8 @@ def test_a_node_removed_mid_sweep_loses_no_trial(cluster, tmp_path):
     assert sum(attempts(r) for r in runs) > 3         # the trial on the removed node was retried
 
 
-def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, tmp_path):
-    args = ("--algos", "ppo", "--envs", HEADING, "--seeds", "0", "1", "2", "--timesteps", "4096")
+def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, quick, tmp_path):
+    args = (*quick, "--algos", "ppo", "--envs", HEADING, "--seeds", "0", "1", "2", "--timesteps", "4096")
     proc = subprocess.Popen(sweep_command(cluster, tmp_path, *args), cwd=ROOT, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
     runs = [tmp_path / f"ppo_heading_seed{s}" for s in range(3)]
@@ -122,12 +139,13 @@ def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, tmp_path):
     assert all((r / "final_model.zip").exists() for r in runs)
 
 
-def test_resume_schedules_only_the_unfinished_cells(cluster, tmp_path):
+def test_resume_schedules_only_the_unfinished_cells(cluster, quick, tmp_path):
     """--resume trusts the run directories: a finished cell is not started again (its row kept, node and all),
     an unfinished one (here a seed added to the command) trains."""
-    first = run_sweep(cluster, tmp_path, "--algos", "ppo", "--envs", HEADING, "--seeds", "0", "--timesteps", "2048")
-    rows = run_sweep(cluster, tmp_path, "--algos", "ppo", "--envs", HEADING, "--seeds", "0", "1", "--timesteps",
-                     "2048", "--resume")
+    first = run_sweep(cluster, tmp_path, *quick, "--algos", "ppo", "--envs", HEADING, "--seeds", "0",
+                      "--timesteps", "2048")
+    rows = run_sweep(cluster, tmp_path, *quick, "--algos", "ppo", "--envs", HEADING, "--seeds", "0", "1",
+                     "--timesteps", "2048", "--resume")
     assert [(r["trial"], r["status"]) for r in rows] == [("ppo_heading_seed0", "TERMINATED"),
                                                           ("ppo_heading_seed1", "TERMINATED")]
     assert rows[0] == first[0] and rows[0]["node_ip"] == LOOPBACK
@@ -135,10 +153,10 @@ def test_resume_schedules_only_the_unfinished_cells(cluster, tmp_path):
     assert rows[1]["timesteps"] >= 2048 and (tmp_path / "ppo_heading_seed1" / "final_model.zip").exists()
 
 
-def test_search_writes_a_yaml_that_train_reads(cluster, tmp_path):
+def test_search_writes_a_yaml_that_train_reads(cluster, quick, tmp_path):
     from agents.training import load_hyperparams
 
-    rows = run_sweep(cluster, tmp_path, "--optimize", "--algo", "ppo", "--env", HEADING, "--trials", "2",
+    rows = run_sweep(cluster, tmp_path, *quick, "--optimize", "--algo", "ppo", "--env", HEADING, "--trials", "2",
                      "--timesteps", "4096")
     assert len(rows) == 2 and all(r["status"] == "TERMINATED" for r in rows)
     assert len({json.dumps(r["overrides"], sort_keys=True) for r in rows}) == 2      # two sampled configs
