@@ -15,6 +15,10 @@ from agents.training import load_hyperparams, train
 from baselines.policies import NDIHeadingPolicy
 from parafoil_env.envs.tasks.heading import min_time_error
 
+# SAC on a tiny budget: gradient steps from step 100, one per step on small batches (the file's 4 of 256
+# made these tests a minute each; what they check does not depend on either)
+TINY_SAC = {"learning_starts": 100, "gradient_steps": 1, "batch_size": 64}
+
 
 def test_unknown_algorithm_env_and_bad_file_give_clear_errors(tmp_path):
     for args, message in ((["--algo", "dqn"], "invalid choice"), (["--algo", "ppo", "--env", "CartPole-v1"],
@@ -35,7 +39,7 @@ def test_unknown_algorithm_env_and_bad_file_give_clear_errors(tmp_path):
 
 def test_training_writes_models_logs_and_checkpoints(tmp_path):
     run = train("sac", timesteps=700, n_envs=1, output=tmp_path / "sac", progress_bar=False, checkpoint_freq=500,
-                overrides={"learning_starts": 100})
+                overrides=TINY_SAC)
     for name in ("final_model.zip", "vecnormalize.pkl", "progress.csv", "config.yml"):
         assert (run / name).exists()
     assert list((run / "checkpoints").glob("rl_model_500_steps.zip"))
@@ -56,7 +60,7 @@ def test_a_run_killed_mid_checkpoint_resumes_from_the_last_whole_one(tmp_path, m
     monkeypatch.setattr(training, "_monitor_state", dies_on_the_second_checkpoint)
     with pytest.raises(MemoryError):
         train("sac", timesteps=1200, n_envs=1, output=tmp_path / "run", progress_bar=False, checkpoint_freq=500,
-              overrides={"learning_starts": 100})
+              overrides=TINY_SAC)
     checkpoints = tmp_path / "run" / "checkpoints"
     assert training.latest_checkpoint(tmp_path / "run") == checkpoints / "rl_model_500_steps.zip"
     assert not (checkpoints / "rl_model_1000_steps.zip").exists()
@@ -65,7 +69,7 @@ def test_a_run_killed_mid_checkpoint_resumes_from_the_last_whole_one(tmp_path, m
             "rl_model_replay_buffer_1000_steps.pkl"}
     assert left <= {p.name for p in checkpoints.iterdir()}
     train("sac", timesteps=700, n_envs=1, output=tmp_path / "run", progress_bar=False, checkpoint_freq=10**6,
-          overrides={"learning_starts": 100}, resume=checkpoints / "rl_model_500_steps.zip")
+          overrides=TINY_SAC, resume=checkpoints / "rl_model_500_steps.zip")
     assert sorted(p.name for p in checkpoints.iterdir()) == [
         "rl_model_500_steps.zip", "rl_model_replay_buffer_500_steps.pkl", "rl_model_state_500_steps.pkl",
         "rl_model_vecnormalize_500_steps.pkl"]
@@ -75,7 +79,7 @@ def test_resume_continues_like_an_uninterrupted_run(tmp_path):
     import torch
     from stable_baselines3 import SAC
 
-    short = {"n_envs": 1, "overrides": {"learning_starts": 100}, "progress_bar": False}
+    short = {"n_envs": 1, "overrides": TINY_SAC, "progress_bar": False}
     full = train("sac", timesteps=900, seed=3, output=tmp_path / "full", checkpoint_freq=600, **short)
     part = train("sac", timesteps=900, seed=3, output=tmp_path / "part", checkpoint_freq=600, **short)
     resumed = train("sac", timesteps=900, seed=3, output=tmp_path / "part",
@@ -274,7 +278,7 @@ def test_sbx_backend_trains_resumes_exactly_and_evaluates_like_the_model(tmp_pat
     from agents.evaluation import SB3Controller
     from agents.training import backend_of
 
-    short = {"n_envs": 2, "overrides": {"learning_starts": 100}, "progress_bar": False, "backend": "sbx"}
+    short = {"n_envs": 2, "overrides": TINY_SAC, "progress_bar": False, "backend": "sbx"}
     full = train("sac", timesteps=800, seed=3, output=tmp_path / "full", checkpoint_freq=400, **short)
     part = train("sac", timesteps=800, seed=3, output=tmp_path / "part", checkpoint_freq=400, **short)
     resumed = train("sac", timesteps=800, seed=3, output=tmp_path / "part",
