@@ -3,9 +3,9 @@
     python benchmarks/reference_room.py [--env Parafoil9DOF-Heading-v0 ...] [--episodes 50]
                                         [--base-seed 100000] [--results docs/benchmark.json]
 
-On each task's test scenarios (the benchmark's seeds: the same commands or targets and steady winds),
-the task's reference (`agents.evaluation.REFERENCES`: NDI, the orbit guidance, the precision landing
-guidance) is flown in each condition and beside it with what makes that condition hard taken away:
+On each task's test scenarios (the benchmark's seeds, or others with `--base-seed`: the same commands or
+targets and steady winds), the task's reference (`agents.evaluation.REFERENCES`: NDI, the orbit guidance,
+the precision landing guidance) is flown in each condition and beside it with what makes that condition hard taken away:
 in `wind+turbulence` and `strong` the turbulence (the steady wind kept), in `mismatch` the model error
 (`plant="known"`: NDI inverts each episode's own plant and the landing guidance plans with it). The
 paired per-scenario difference is what the condition costs the reference; a controller that undid all
@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.benchmark import BASE_SEED, PRIMARY, iqm_ci, reference_name, score
+from agents.benchmark import BASE_SEED, PRIMARY, VALIDATION_SEED, iqm_ci, reference_name, score
 from agents.evaluation import CONDITIONS, MISMATCH, REFERENCES, evaluate
 from baselines.landing import PrecisionLandingPolicy
 from parafoil_env.envs import ENV_IDS, task_for
@@ -62,7 +62,9 @@ def room_table(env_id, stored, n, base_seed):
     algos = sorted({a for c in CONDITIONS for a in stored[f"{env_id}|{c}"]["rl"]})
     adapted = ADAPTED.get(task)
     extra = [f"{adapted[0]} (paired mean difference)"] if adapted else []
-    lines = [f"{env_id}: {PRIMARY[task]} IQM [95 % interval] over the test scenarios (seeds {base_seed}...)", "",
+    scenarios = {BASE_SEED: "the test scenarios", VALIDATION_SEED: "the validation scenarios"}.get(
+        base_seed, "the scenarios")
+    lines = [f"{env_id}: {PRIMARY[task]} IQM [95 % interval] over {scenarios} (seeds {base_seed}...)", "",
              f"| condition | {reference} | the same, the condition's difficulty taken away | paired mean cost | "
              + " | ".join(extra + algos) + " |", "|---|---|---|---|" + "---|" * (len(extra) + len(algos))]
     for condition in CONDITIONS:
