@@ -1,9 +1,3 @@
-import os
-
-# one thread per process: the suite runs in two processes (pytest -n 2) on two cores, and torch's default
-# threads spin against each other (set before torch is imported; training sets its own count too)
-os.environ.setdefault("OMP_NUM_THREADS", "1")
-
 import numpy as np
 import pytest
 
