@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -200,39 +201,61 @@ def table_row(name, rows, task):
     return name, cells
 
 
+def evaluate_block(env_id, condition, models, n_episodes, base_seed, frame_skip):
+    """The benchmark's entry for one task and condition: every analytic controller and every agent of
+    `models` ({algo: [(label, model zip, vecnormalize pkl)]}) on the same scenarios."""
+    task = task_for(env_id).name
+    entry = {"controllers": {}, "rl": {}}
+    for name, make in analytic_controllers(env_id).items():
+        entry["controllers"][name] = evaluate(env_id, make, condition, n_episodes, base_seed, frame_skip)
+    ref = score(entry["controllers"][reference_name(env_id)], PRIMARY[task], task)
+    iqm, lo, hi = iqm_ci([ref])
+    entry["reference"] = {"name": reference_name(env_id), "iqm": iqm, "ci95": [lo, hi]}
+    for algo, found in models.items():
+        per_seed, wins, files = [], [], {}
+        for label, model, norm in found:
+            files[label] = Path(model).name
+            rows = evaluate(env_id, controller_for(algo, env_id, model, norm), condition, n_episodes,
+                            base_seed, frame_skip)
+            entry["controllers"][label] = rows
+            s = score(rows, PRIMARY[task], task)
+            per_seed.append(s)
+            wins.append(np.mean(s < ref))
+        if per_seed:
+            iqm, lo, hi = iqm_ci(per_seed)
+            pooled_rows = [r for lab, rows in entry["controllers"].items() if algo_of(lab) == algo for r in rows]
+            entry["rl"][algo] = {"iqm": iqm, "ci95": [lo, hi], "p_beats_reference": float(np.mean(wins)),
+                                 "seeds": len(per_seed), "pooled": table_row(algo, pooled_rows, task)[1],
+                                 "checkpoints": files}
+    return entry
+
+
+def _one_thread_per_worker():
+    import numba
+
+    numba.set_num_threads(1)        # the workers share the cores (torch's count is SB3Controller's, 1)
+
+
 def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_skip=FRAME_SKIP, base_seed=BASE_SEED,
-              baselines_only=False, algos=ALGOS, checkpoint="validation"):
+              baselines_only=False, algos=ALGOS, checkpoint="validation", workers=1):
     """Per-episode rows of every controller (the analytic ones and the `algos`, each run's `checkpoint`
-    as `find_models` picks it) on the same scenarios (seeds base_seed, base_seed + 1, ...)."""
-    results = {}
+    as `find_models` picks it) on the same scenarios (seeds base_seed, base_seed + 1, ...); the
+    (task, condition) entries evaluated in `workers` processes, the same rows as in one."""
+    blocks = []
     for env_id in env_ids:
-        task = task_for(env_id).name
-        for condition in conditions:
-            key = f"{env_id}|{condition}"
-            entry = results[key] = {"controllers": {}, "rl": {}}
-            for name, make in analytic_controllers(env_id).items():
-                entry["controllers"][name] = evaluate(env_id, make, condition, n_episodes, base_seed, frame_skip)
-            ref = score(entry["controllers"][reference_name(env_id)], PRIMARY[task], task)
-            iqm, lo, hi = iqm_ci([ref])
-            entry["reference"] = {"name": reference_name(env_id), "iqm": iqm, "ci95": [lo, hi]}
-            for algo in () if baselines_only else algos:
-                per_seed, wins, files = [], [], {}
-                for label, model, norm in find_models(runs, algo, env_id, seeds, pretrained, checkpoint, n_episodes):
-                    files[label] = Path(model).name
-                    rows = evaluate(env_id, controller_for(algo, env_id, model, norm), condition, n_episodes,
-                                    base_seed, frame_skip)
-                    entry["controllers"][label] = rows
-                    s = score(rows, PRIMARY[task], task)
-                    per_seed.append(s)
-                    wins.append(np.mean(s < ref))
-                if per_seed:
-                    iqm, lo, hi = iqm_ci(per_seed)
-                    pooled_rows = [r for lab, rows in entry["controllers"].items() if algo_of(lab) == algo
-                                   for r in rows]
-                    entry["rl"][algo] = {"iqm": iqm, "ci95": [lo, hi], "p_beats_reference": float(np.mean(wins)),
-                                         "seeds": len(per_seed), "pooled": table_row(algo, pooled_rows, task)[1],
-                                         "checkpoints": files}
-    return results
+        models = {} if baselines_only else {
+            algo: find_models(runs, algo, env_id, seeds, pretrained, checkpoint, n_episodes) for algo in algos}
+        blocks += [(env_id, condition, models, n_episodes, base_seed, frame_skip) for condition in conditions]
+    if workers > 1 and len(blocks) > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(min(workers, len(blocks)), mp_context=multiprocessing.get_context("spawn"),
+                                 initializer=_one_thread_per_worker) as pool:
+            entries = list(pool.map(evaluate_block, *zip(*blocks, strict=True)))
+    else:
+        entries = [evaluate_block(*block) for block in blocks]
+    return {f"{block[0]}|{block[1]}": entry for block, entry in zip(blocks, entries, strict=True)}
 
 
 HEIGHT_LOSS_LIMIT_S = task_for("height_loss").max_episode_seconds
@@ -426,10 +449,15 @@ def main(argv=None):
     parser.add_argument("--checkpoint", default="validation", choices=["validation", *CHECKPOINTS],
                         help="each run's model: the better of best and final on the validation scenarios (default), "
                              "EvalCallback's best, or the final one")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                        help="processes evaluating (task, condition) entries in parallel (default: one per core; "
+                             "the rows do not depend on it)")
     parser.add_argument("--update", action="store_true",
                         help="replace only the evaluated rows (--env x --conditions x --algos) in --out/benchmark.json "
                              "(benchmark_trajectories.png is left as it is)")
     args = parser.parse_args(argv)
+    if args.workers < 1:
+        parser.error("--workers must be positive")
     import matplotlib
 
     matplotlib.use("Agg")
@@ -447,7 +475,7 @@ def main(argv=None):
                       progress_bar=False, checkpoint_freq=10**9)
     results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained,
                         base_seed=args.base_seed, baselines_only=args.baselines_only, algos=args.algos,
-                        checkpoint=args.checkpoint)
+                        checkpoint=args.checkpoint, workers=args.workers)
     note = ""
     if args.update and (args.out / "benchmark.json").exists():
         evaluated = [] if args.baselines_only else args.algos

@@ -115,6 +115,18 @@ def test_quick_benchmark_runs_end_to_end(tmp_path):
     assert not (tmp_path / "benchmark_trajectories.png").exists()
 
 
+def test_the_benchmark_in_two_processes_gives_the_rows_of_one():
+    """Entries evaluated in worker processes (the committed PPO agent and the analytic rows) equal, episode by
+    episode and to the last digit, those of one process, in the same order."""
+    blocks = (["Parafoil9DOF-Heading-v0"], ["nominal", "mismatch"], 1, None, [0], True)
+    one = benchmark.benchmark(*blocks, algos=["ppo"], workers=1)
+    two = benchmark.benchmark(*blocks, algos=["ppo"], workers=2)
+    assert list(one) == list(two) == ["Parafoil9DOF-Heading-v0|nominal", "Parafoil9DOF-Heading-v0|mismatch"]
+    assert benchmark.close(one, two, rtol=0.0)
+    assert one["Parafoil9DOF-Heading-v0|mismatch"]["rl"]["ppo"]["checkpoints"] == {"ppo-pretrained": "ppo_heading.zip"}
+    assert len(one["Parafoil9DOF-Heading-v0|mismatch"]["controllers"]["ppo-pretrained"]) == 1
+
+
 def test_each_runs_checkpoint_is_chosen_on_the_validation_scenarios(tmp_path, monkeypatch):
     env_id = "Parafoil9DOF-Heading-v0"
     run = tmp_path / benchmark.run_name("sac", env_id, 0)
