@@ -64,15 +64,17 @@ def room_table(env_id, stored, n, base_seed):
     extra = [f"{adapted[0]} (paired mean difference)"] if adapted else []
     scenarios = {BASE_SEED: "the test scenarios", VALIDATION_SEED: "the validation scenarios"}.get(
         base_seed, "the scenarios")
+    columns = ["condition", reference, "the same, the condition's difficulty taken away", "paired mean cost",
+               *extra, *algos]
     lines = [f"{env_id}: {PRIMARY[task]} IQM [95 % interval] over {scenarios} (seeds {base_seed}...)", "",
-             f"| condition | {reference} | the same, the condition's difficulty taken away | paired mean cost | "
-             + " | ".join(extra + algos) + " |", "|---|---|---|---|" + "---|" * (len(extra) + len(algos))]
+             "| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
     for condition in CONDITIONS:
         hard = reference_scores(env_id, condition, "nominal", n, base_seed)
         entry = stored[f"{env_id}|{condition}"]
-        if not np.allclose(hard, score(entry["controllers"][reference], PRIMARY[task], task), rtol=1e-9):
-            raise RuntimeError(f"the reference's rows in {condition} differ from the stored ones: other scenarios "
-                               "or code")
+        kept = score(entry["controllers"][reference], PRIMARY[task], task)
+        if kept.shape != hard.shape or not np.allclose(hard, kept, rtol=1e-9):
+            raise RuntimeError(f"the reference's rows in {condition} differ from the stored ones ({kept.size} "
+                               f"episodes stored, {hard.size} here): other scenarios, episodes or code")
         cells = [fmt(*iqm_ci([hard]))]
         if condition in EASIER:
             label, options, plant = EASIER[condition]
