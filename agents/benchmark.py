@@ -31,6 +31,7 @@ from agents.evaluation import (
     RandomController,
     SB3Controller,
     evaluate,
+    in_processes,
     make_eval_env,
 )
 from agents.features import Features
@@ -230,12 +231,6 @@ def evaluate_block(env_id, condition, models, n_episodes, base_seed, frame_skip)
     return entry
 
 
-def _one_thread_per_worker():
-    import numba
-
-    numba.set_num_threads(1)        # the workers share the cores (torch's count is SB3Controller's, 1)
-
-
 def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_skip=FRAME_SKIP, base_seed=BASE_SEED,
               baselines_only=False, algos=ALGOS, checkpoint="validation", workers=1):
     """Per-episode rows of every controller (the analytic ones and the `algos`, each run's `checkpoint`
@@ -246,15 +241,7 @@ def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_sk
         models = {} if baselines_only else {
             algo: find_models(runs, algo, env_id, seeds, pretrained, checkpoint, n_episodes) for algo in algos}
         blocks += [(env_id, condition, models, n_episodes, base_seed, frame_skip) for condition in conditions]
-    if workers > 1 and len(blocks) > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
-
-        with ProcessPoolExecutor(min(workers, len(blocks)), mp_context=multiprocessing.get_context("spawn"),
-                                 initializer=_one_thread_per_worker) as pool:
-            entries = list(pool.map(evaluate_block, *zip(*blocks, strict=True)))
-    else:
-        entries = [evaluate_block(*block) for block in blocks]
+    entries = in_processes(evaluate_block, blocks, workers)
     return {f"{block[0]}|{block[1]}": entry for block, entry in zip(blocks, entries, strict=True)}
 
 

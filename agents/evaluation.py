@@ -194,3 +194,23 @@ def evaluate(env_id, make_controller, condition, n_episodes, base_seed, frame_sk
     for row, ret in zip(rows, returns, strict=True):
         row["return"] = float(ret)
     return rows
+
+
+def _one_thread_per_process():
+    import numba
+
+    numba.set_num_threads(1)        # the processes share the cores (torch's count is SB3Controller's, 1)
+
+
+def in_processes(function, calls, workers):
+    """[function(*args) for args in calls], in order, in `workers` spawned processes when more than one
+    (a module-level function and picklable arguments; one thread each, the results those of one process)."""
+    calls = list(calls)
+    if workers <= 1 or len(calls) <= 1:
+        return [function(*args) for args in calls]
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(min(workers, len(calls)), mp_context=multiprocessing.get_context("spawn"),
+                             initializer=_one_thread_per_process) as pool:
+        return list(pool.map(function, *zip(*calls, strict=True)))

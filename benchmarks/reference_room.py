@@ -1,7 +1,7 @@
 """How much of the analytic reference's score the benchmark's hard conditions cost it: a learner's room.
 
     python benchmarks/reference_room.py [--env Parafoil9DOF-Heading-v0 ...] [--episodes 50]
-                                        [--base-seed 100000] [--results docs/benchmark.json]
+                                        [--base-seed 100000] [--results docs/benchmark.json] [--workers 2]
 
 On each task's test scenarios (the benchmark's seeds, or others with `--base-seed`: the same commands or
 targets and steady winds), the task's reference (`agents.evaluation.REFERENCES`: NDI, the orbit guidance,
@@ -19,12 +19,13 @@ learner's whole interval must lie below to count as better, and the learners' IQ
 
 import argparse
 import json
+import os
 from pathlib import Path
 
 import numpy as np
 
 from agents.benchmark import BASE_SEED, PRIMARY, VALIDATION_SEED, iqm_ci, reference_name, score
-from agents.evaluation import CONDITIONS, MISMATCH, REFERENCES, evaluate
+from agents.evaluation import CONDITIONS, MISMATCH, REFERENCES, evaluate, in_processes
 from baselines.landing import PrecisionLandingPolicy
 from parafoil_env.envs import ENV_IDS, task_for
 
@@ -54,9 +55,19 @@ def fmt(iqm, lo, hi):
     return f"{iqm:.3g} [{lo:.3g}, {hi:.3g}]"
 
 
-def room_table(env_id, stored, n, base_seed):
+def condition_scores(env_id, condition, n, base_seed):
+    """Per-scenario scores in a condition: (the reference, the reference with the difficulty taken away or
+    None, the task's adapting reference or None)."""
+    hard = reference_scores(env_id, condition, "nominal", n, base_seed)
+    easy = reference_scores(env_id, EASIER[condition][1], EASIER[condition][2], n, base_seed) \
+        if condition in EASIER else None
+    adapted = ADAPTED.get(task_for(env_id).name)
+    return hard, easy, scores(env_id, condition, adapted[1], n, base_seed) if adapted else None
+
+
+def room_table(env_id, stored, n, base_seed, workers=1):
     """Markdown lines: per condition the reference, the reference with the difficulty taken away, the
-    paired mean cost and the stored learners' IQMs."""
+    paired mean cost and the stored learners' IQMs (the conditions evaluated in `workers` processes)."""
     task = task_for(env_id).name
     reference = reference_name(env_id)
     algos = sorted({a for c in CONDITIONS for a in stored[f"{env_id}|{c}"]["rl"]})
@@ -68,22 +79,19 @@ def room_table(env_id, stored, n, base_seed):
                *extra, *algos]
     lines = [f"{env_id}: {PRIMARY[task]} IQM [95 % interval] over {scenarios} (seeds {base_seed}...)", "",
              "| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
-    for condition in CONDITIONS:
-        hard = reference_scores(env_id, condition, "nominal", n, base_seed)
+    evaluated = in_processes(condition_scores, [(env_id, c, n, base_seed) for c in CONDITIONS], workers)
+    for condition, (hard, easy, own) in zip(CONDITIONS, evaluated, strict=True):
         entry = stored[f"{env_id}|{condition}"]
         kept = score(entry["controllers"][reference], PRIMARY[task], task)
         if kept.shape != hard.shape or not np.allclose(hard, kept, rtol=1e-9):
             raise RuntimeError(f"the reference's rows in {condition} differ from the stored ones ({kept.size} "
                                f"episodes stored, {hard.size} here): other scenarios, episodes or code")
         cells = [fmt(*iqm_ci([hard]))]
-        if condition in EASIER:
-            label, options, plant = EASIER[condition]
-            easy = reference_scores(env_id, options, plant, n, base_seed)
-            cells += [f"{label}: {fmt(*iqm_ci([easy]))}", f"{np.mean(hard - easy):+.3g}"]
+        if easy is not None:
+            cells += [f"{EASIER[condition][0]}: {fmt(*iqm_ci([easy]))}", f"{np.mean(hard - easy):+.3g}"]
         else:
             cells += ["-", "-"]
-        if adapted:
-            own = scores(env_id, condition, adapted[1], n, base_seed)
+        if own is not None:
             cells.append(f"{fmt(*iqm_ci([own]))} ({np.mean(own - hard):+.3g})")
         cells += [f"{entry['rl'][a]['iqm']:.3g}" if a in entry["rl"] else "-" for a in algos]
         lines.append(f"| {condition} | " + " | ".join(cells) + " |")
@@ -96,10 +104,12 @@ def main():
     parser.add_argument("--episodes", type=int, default=50)
     parser.add_argument("--base-seed", type=int, default=BASE_SEED)
     parser.add_argument("--results", type=Path, default=Path("docs/benchmark.json"))
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                        help="processes evaluating the conditions (default one per core; the same table)")
     args = parser.parse_args()
     stored = json.loads(args.results.read_text())
     for env_id in args.env:
-        print("\n".join(room_table(env_id, stored, args.episodes, args.base_seed)) + "\n", flush=True)
+        print("\n".join(room_table(env_id, stored, args.episodes, args.base_seed, args.workers)) + "\n", flush=True)
 
 
 if __name__ == "__main__":
