@@ -97,6 +97,26 @@ def load_hyperparams(algo, env_id, path=None):
     return entry
 
 
+def linear_schedules(algo_kwargs):
+    """rl-zoo3's `lin_<start>` for `learning_rate` or `clip_range`: the value falls linearly from
+    <start> at the run's first step to 0 at its last (SB3's `LinearSchedule`, picklable with the model)."""
+    from stable_baselines3.common.utils import LinearSchedule
+
+    out = dict(algo_kwargs)
+    for key in ("learning_rate", "clip_range"):
+        value = out.get(key)
+        if isinstance(value, str):
+            match = re.fullmatch(r"lin_([0-9.eE+-]+)", value)
+            try:
+                start = float(match.group(1)) if match else math.nan
+            except ValueError:
+                start = math.nan
+            if not (math.isfinite(start) and start > 0):
+                raise ValueError(f"{key} must be a positive number or 'lin_<start>', got {value!r}")
+            out[key] = LinearSchedule(start, 0.0, 1.0)
+    return out
+
+
 def training_distribution(name):
     """Environment keywords of a `train_on` entry: None (the env's defaults) or "benchmark"
     (`agents.evaluation.TRAINING_MIX`: the benchmark's winds, turbulence and plant ranges)."""
@@ -282,7 +302,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     normalize = dict(entry.get("normalize", {}))
     eval_freq = max(1, int(entry.get("eval_freq", 10_000)) // n_envs)
     n_eval = int(entry.get("n_eval_episodes", 8))
-    algo_kwargs = {k: v for k, v in entry.items() if k not in RUN_KEYS}
+    algo_kwargs = linear_schedules({k: v for k, v in entry.items() if k not in RUN_KEYS})
     policy = algo_kwargs.pop("policy", "MlpPolicy")
     run = Path(output or f"runs/{run_name(algo, env_id, seed)}")
     run.mkdir(parents=True, exist_ok=True)

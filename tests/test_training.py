@@ -1,5 +1,6 @@
 """Training and the benchmark on tiny budgets (no timing, no learning claims)."""
 
+import csv
 import json
 import math
 import subprocess
@@ -35,6 +36,22 @@ def test_unknown_algorithm_env_and_bad_file_give_clear_errors(tmp_path):
     bad.write_text("Parafoil9DOF-Heading-v0: {not_a_ppo_argument: 1}\n")
     with pytest.raises(ValueError, match="not_a_ppo_argument"):
         train("ppo", timesteps=64, hyperparams=bad, output=tmp_path / "run", progress_bar=False)
+
+
+def test_a_linear_learning_rate_falls_to_zero_over_the_run_and_loads_with_the_model(tmp_path):
+    from stable_baselines3 import PPO
+
+    tiny = {"n_steps": 64, "batch_size": 64, "n_epochs": 1, "learning_rate": "lin_1e-3"}
+    run = train("ppo", timesteps=4 * 2 * 64, n_envs=2, output=tmp_path / "run", progress_bar=False, overrides=tiny)
+    rates = [float(r["train/learning_rate"]) for r in csv.DictReader(open(run / "progress.csv"))
+             if r.get("train/learning_rate")]
+    # each update's rate, progress remaining 3/4, 2/4, 1/4 (SB3 writes a row before the next rollout: the
+    # last update's, at 0, is not written)
+    assert rates == pytest.approx([7.5e-4, 5e-4, 2.5e-4], abs=1e-12)
+    model = PPO.load(run / "final_model.zip")
+    assert model.lr_schedule(1.0) == pytest.approx(1e-3) and model.lr_schedule(0.0) == 0.0
+    with pytest.raises(ValueError, match="'lin_<start>'"):
+        train("ppo", timesteps=64, output=tmp_path / "bad", progress_bar=False, overrides={"clip_range": "lin_x"})
 
 
 def test_training_writes_models_logs_and_checkpoints(tmp_path):
