@@ -156,6 +156,20 @@ def test_the_glide_term_telescopes_to_the_change_of_the_predicted_miss():
     assert predicted_miss(info["state"], 0.0, 0.0) == pytest.approx(info["distance_m"], abs=5.0)
 
 
+def test_the_precision_term_is_the_square_root_of_the_heading_term():
+    """Off by default; -sqrt(|error| / pi) per step (the info's terms are weighted): the heading term's
+    -|error| / pi, steeper near zero (at 5 deg of error 0.17 against 0.028)."""
+    env = gym.make("Parafoil9DOF-Heading-v0", reward_weights={"precision": 2.0})
+    assert gym.make("Parafoil9DOF-Heading-v0").unwrapped.engine.weights["precision"] == 0.0
+    env.reset(seed=4)
+    for k in range(300):
+        _, reward, _, _, info = env.step(np.array([-1.0, 0.5 if k < 100 else 0.0]))
+        error = abs(math.radians(info["heading_error_deg"]))
+        assert info["reward_precision"] == pytest.approx(-2.0 * math.sqrt(error / math.pi))
+        assert info["reward_precision"] == pytest.approx(-2.0 * math.sqrt(-info["reward_heading"]))
+        assert reward == pytest.approx(info["reward_heading"] + info["reward_effort"] + info["reward_precision"])
+
+
 def test_steady_wind_carries_the_glide():
     """Zero action in a steady wind: same air-relative motion, ground track shifted by wind x time."""
     sims = []

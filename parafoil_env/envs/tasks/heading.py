@@ -20,7 +20,8 @@ SCHEMA = base.task_schema(
     metrics=[Column("heading_error_deg", "psi_cmd - psi_p wrapped to [-180, 180), deg"),
              Column("heading_command_deg", "psi_cmd wrapped to [-180, 180), deg")],
     terms=[Term("heading", 1.0, "-|psi_cmd - psi_p| / pi, per step"),
-           Term("effort", 0.05, "-|delta_a| / 0.24, per step")],
+           Term("effort", 0.05, "-|delta_a| / 0.24, per step"),
+           Term("precision", 0.0, "-sqrt(|psi_cmd - psi_p| / pi), per step (steep near zero error)")],
     obs=[Obs("heading_error_sin", "sin(psi_cmd - psi_p)", "-"),
          Obs("heading_error_cos", "cos(psi_cmd - psi_p)", "-")],
 )
@@ -37,6 +38,7 @@ def heading_evaluate(X, B, W, P, TASK, T_, OBS, TERMS, METRICS, CODE, SUCCESS):
         base.put(OBS[i], O.heading_error_cos, math.cos(err), _SCALE, _OFFSET)
         TERMS[i, R.heading] = -abs(err) / math.pi
         TERMS[i, R.effort] = -abs(B[i, 1]) / DELTA_A_MAX
+        TERMS[i, R.precision] = -math.sqrt(abs(err) / math.pi)
         METRICS[i, M.heading_error_deg] = math.degrees(err)
         METRICS[i, M.heading_command_deg] = math.degrees(wrap_angle(TASK[i, T.command_rad]))
         if CODE[i] == base.RUNNING and x[2] > 0.0:
