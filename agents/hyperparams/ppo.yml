@@ -6,26 +6,31 @@
 # (benchmarks/training_speed.py; the former 16 x 256, 10 epochs of 256: 5.9k). Budgets from the
 # learning curves (docs/TRAINING.md).
 Parafoil9DOF-Heading-v0: &defaults
-  n_timesteps: 1500000
+  # 128 x 128, the learning rate falling linearly to 0, the 'precision' term x1 (default 0) and 3M steps:
+  # 6.8-7.4 deg against 9.4-10.4 (64 x 64, constant rate, 1.5M) on validation, seed 0 (docs/TRAINING.md)
+  n_timesteps: 3000000
   n_envs: 64
   policy: MlpPolicy
   train_on: benchmark
-  env_kwargs: {frame_skip: 5}
   normalize: {norm_obs: true, norm_reward: true}
   n_steps: 128
   batch_size: 2048
   n_epochs: 5
   gamma: 0.98
   gae_lambda: 0.95
-  learning_rate: 3.0e-4
+  learning_rate: lin_3.0e-4
   clip_range: 0.2
   ent_coef: 0.0
-  policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}
+  policy_kwargs: {net_arch: [128, 128], log_std_init: -1.0}
+  env_kwargs: {frame_skip: 5, reward_weights: {precision: 1.0}}
   eval_freq: 100000
   n_eval_episodes: 16
 
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
+  # the former defaults (heading's changes not tried here: 64 x 64, the learning rate constant)
+  learning_rate: 3.0e-4
+  policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}
   # at 2M no seed was flat (the three that looked flat rose again later); at 4M four of five were flat
   # from about 2.8M, seed 1 still rose; 6M (docs/TRAINING.md)
   n_timesteps: 6000000
@@ -36,6 +41,9 @@ Parafoil9DOF-HeightLoss-v0:
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
+  # the former defaults (heading's changes not tried here: 64 x 64, the learning rate constant)
+  learning_rate: 3.0e-4
+  policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}
   # at 4M steps two of five seeds still rose; 8M for every seed (docs/TRAINING.md)
   n_timesteps: 8000000
   gamma: 0.99
