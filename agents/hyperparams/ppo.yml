@@ -41,9 +41,9 @@ Parafoil9DOF-HeightLoss-v0:
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
-  # the former defaults (heading's changes not tried here: 64 x 64, the learning rate constant)
+  # 128 x 128 as heading: final models 51.0-59.6 m on validation (mean over the conditions) against
+  # 55.8-62.6 m with 64 x 64, every seed better (docs/TRAINING.md); the learning rate constant
   learning_rate: 3.0e-4
-  policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}
   # at 4M steps two of five seeds still rose; 8M for every seed (docs/TRAINING.md)
   n_timesteps: 8000000
   gamma: 0.99

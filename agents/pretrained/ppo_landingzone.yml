@@ -46,9 +46,9 @@ hyperparameters:
   policy_kwargs:
     log_std_init: -1.0
     net_arch:
-    - 64
-    - 64
+    - 128
+    - 128
   train_on: benchmark
 n_envs: 64
-seed: 3
+seed: 0
 timesteps: 8000000
