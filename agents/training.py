@@ -106,9 +106,9 @@ def linear_schedules(algo_kwargs):
     for key in ("learning_rate", "clip_range"):
         value = out.get(key)
         if isinstance(value, str):
-            match = re.fullmatch(r"lin_([0-9.eE+-]+)", value)
+            kind, _, number = value.partition("_")
             try:
-                start = float(match.group(1)) if match else math.nan
+                start = float(number) if kind == "lin" else math.nan
             except ValueError:
                 start = math.nan
             if not (math.isfinite(start) and start > 0):

@@ -36,9 +36,10 @@ def heading_evaluate(X, B, W, P, TASK, T_, OBS, TERMS, METRICS, CODE, SUCCESS):
         err = wrap_angle(TASK[i, T.command_rad] - x[8]) if CODE[i] != base.NONFINITE else math.pi
         base.put(OBS[i], O.heading_error_sin, math.sin(err), _SCALE, _OFFSET)
         base.put(OBS[i], O.heading_error_cos, math.cos(err), _SCALE, _OFFSET)
-        TERMS[i, R.heading] = -abs(err) / math.pi
+        share = abs(err) / math.pi
+        TERMS[i, R.heading] = -share
         TERMS[i, R.effort] = -abs(B[i, 1]) / DELTA_A_MAX
-        TERMS[i, R.precision] = -math.sqrt(abs(err) / math.pi)
+        TERMS[i, R.precision] = -math.sqrt(share)
         METRICS[i, M.heading_error_deg] = math.degrees(err)
         METRICS[i, M.heading_command_deg] = math.degrees(wrap_angle(TASK[i, T.command_rad]))
         if CODE[i] == base.RUNNING and x[2] > 0.0:
