@@ -6,9 +6,10 @@
 # (benchmarks/training_speed.py; the former 16 x 256, 10 epochs of 256: 5.9k). Budgets from the
 # learning curves (docs/TRAINING.md).
 Parafoil9DOF-Heading-v0: &defaults
-  # 128 x 128, the learning rate falling linearly to 0, the 'precision' term x1 (default 0) and 3M steps:
-  # 6.8-7.4 deg against 9.4-10.4 (64 x 64, constant rate, 1.5M) on validation, seed 0 (docs/TRAINING.md)
-  n_timesteps: 3000000
+  # 128 x 128, the learning rate falling linearly to 0, the 'precision' term x1 (default 0) and 5M steps:
+  # 6.8-7.4 deg against 9.4-10.4 (64 x 64, constant rate, 1.5M) on validation, seed 0, at 3M; 5M better
+  # than 3M on three seeds (docs/TRAINING.md)
+  n_timesteps: 5000000
   n_envs: 64
   policy: MlpPolicy
   train_on: benchmark

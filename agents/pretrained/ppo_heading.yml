@@ -36,7 +36,7 @@ hyperparameters:
   n_epochs: 5
   n_eval_episodes: 16
   n_steps: 128
-  n_timesteps: 3000000
+  n_timesteps: 5000000
   normalize:
     norm_obs: true
     norm_reward: true
@@ -48,5 +48,5 @@ hyperparameters:
     - 128
   train_on: benchmark
 n_envs: 64
-seed: 0
-timesteps: 3000000
+seed: 1
+timesteps: 5000000
