@@ -20,6 +20,8 @@ hyperparameters:
       - 8.0
       - 10.0
     frame_skip: 5
+    reward_weights:
+      precision: 1.0
     turbulence_w20:
     - 0.0
     - 15.4
@@ -29,7 +31,7 @@ hyperparameters:
   eval_freq: 100000
   gae_lambda: 0.95
   gamma: 0.98
-  learning_rate: 0.0003
+  learning_rate: lin_3.0e-4
   n_envs: 64
   n_epochs: 5
   n_eval_episodes: 16
@@ -42,10 +44,10 @@ hyperparameters:
   policy_kwargs:
     log_std_init: -1.0
     net_arch:
-    - 64
-    - 64
+    - 128
+    - 128
   train_on: benchmark
   yaw_rate_max_deg: 15.0
 n_envs: 64
-seed: 3
+seed: 0
 timesteps: 3000000
