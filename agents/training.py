@@ -72,7 +72,8 @@ def run_name(algo, env_id, seed):
 
 
 def load_hyperparams(algo, env_id, path=None):
-    """The hyperparameter entry of `env_id` in `path` (default agents/hyperparams/<algo>.yml)."""
+    """The hyperparameter entry of `env_id` in `path` (default agents/hyperparams/<algo>.yml). An entry's
+    `base: <algo>` starts from that algorithm's shipped entry for the same env id, the entry's keys on top."""
     from parafoil_env.envs import ENV_IDS
 
     if env_id not in ENV_IDS.values():
@@ -89,6 +90,11 @@ def load_hyperparams(algo, env_id, path=None):
     if not isinstance(table, dict) or env_id not in table or not isinstance(table[env_id], dict):
         raise ValueError(f"hyperparameter file {path} must map env ids to settings and contain {env_id!r}")
     entry = dict(table[env_id])
+    if "base" in entry:
+        base = entry.pop("base")
+        if base not in ALGOS:
+            raise ValueError(f"{path}: {env_id}.base must be one of {ALGOS}, got {base!r}")
+        entry = {**load_hyperparams(base, env_id), **entry}
     for key, kind in (("n_timesteps", (int, float)), ("n_envs", int), ("env_kwargs", dict), ("normalize", dict),
                       ("eval_freq", int), ("n_eval_episodes", int), ("train_on", str), ("residual_scale", float),
                       ("yaw_rate_max_deg", (int, float)), ("features", list), ("action_rate_penalty", (int, float))):

@@ -38,6 +38,18 @@ def test_unknown_algorithm_env_and_bad_file_give_clear_errors(tmp_path):
         train("ppo", timesteps=64, hyperparams=bad, output=tmp_path / "run", progress_bar=False)
 
 
+def test_an_entry_based_on_another_algorithms_takes_its_settings_under_its_own(tmp_path):
+    heading = "Parafoil9DOF-Heading-v0"
+    hybrid, plain = load_hyperparams("ppo_yawrate", heading), load_hyperparams("ppo", heading)
+    assert {k: v for k, v in hybrid.items() if k not in ("yaw_rate_max_deg", "n_timesteps")} == \
+        {k: v for k, v in plain.items() if k != "n_timesteps"}
+    assert hybrid["yaw_rate_max_deg"] == 15.0 and hybrid["n_timesteps"] == 3000000 != plain["n_timesteps"]
+    bad = tmp_path / "bad.yml"
+    bad.write_text(f"{heading}: {{base: dqn}}\n")
+    with pytest.raises(ValueError, match="base must be one of"):
+        load_hyperparams("ppo", heading, bad)
+
+
 def test_a_linear_learning_rate_falls_to_zero_over_the_run_and_loads_with_the_model(tmp_path):
     from stable_baselines3 import PPO
 
