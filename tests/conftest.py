@@ -32,3 +32,9 @@ def random_states(n, seed=0):
 def conservative_model():
     """Aerodynamics off, Munk moment on: a conservative two-body pendulum."""
     return ParafoilModel(ParafoilParams.paper().replace(aerodynamics=False, munk_moment=True))
+
+
+def pytest_collection_modifyitems(items):
+    """Grouped tests (the Ray sweeps, `xdist_group`) first: under `pytest -n 2 --dist loadgroup` one worker
+    starts on them while the other takes the rest test by test."""
+    items.sort(key=lambda item: item.get_closest_marker("xdist_group") is None)

@@ -16,6 +16,8 @@ os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
 ray = pytest.importorskip("ray")
 from ray.cluster_utils import Cluster  # noqa: E402
 
+pytestmark = pytest.mark.xdist_group("ray")     # one worker runs them all on one cluster (-n 2 --dist loadgroup)
+
 ROOT = Path(__file__).resolve().parents[1]
 LOOPBACK = "127.0.0.1"
 HEADING = "Parafoil9DOF-Heading-v0"
@@ -37,11 +39,13 @@ def cluster():
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
     """`--hyperparams` of the shipped PPO heading entry with 2 evaluation episodes instead of 16 (the
-    evaluations were most of a trial's time); the node-removal test keeps the shipped file."""
+    evaluations were most of a trial's time) and 16 envs instead of 64 (one 2048-step rollout); the
+    node-removal test keeps the shipped file."""
     from agents.training import load_hyperparams
 
     path = tmp_path_factory.mktemp("hyperparams") / "ppo.yml"
-    path.write_text(yaml.safe_dump({HEADING: {**load_hyperparams("ppo", HEADING), "n_eval_episodes": 2}}))
+    entry = {**load_hyperparams("ppo", HEADING), "n_eval_episodes": 2, "n_envs": 16}
+    path.write_text(yaml.safe_dump({HEADING: entry}))
     return ("--hyperparams", str(path))
 
 
@@ -85,7 +89,7 @@ def test_matrix_sweep_writes_every_run_directory_and_metrics(cluster, quick, tmp
     for seed in (0, 1):
         run = tmp_path / f"ppo_heading_seed{seed}"
         assert (run / "final_model.zip").exists() and (run / "progress.csv").exists()
-        # 4 evaluations over the one 8192-step rollout that a 2048-step PPO budget takes, not one per 512 steps
+        # 4 evaluations over the one 2048-step rollout of the budget, not one per 512 vector steps
         assert len(np.load(run / "evaluations.npz")["timesteps"]) == 4
     # the benchmark reads a sweep directly (the final models: choosing on validation is test_training's)
     assert find_models(tmp_path, "ppo", HEADING, [0, 1], False, checkpoint="final") == [
@@ -118,6 +122,8 @@ def test_a_node_removed_mid_sweep_loses_no_trial(cluster, tmp_path):
 
 
 def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, quick, tmp_path):
+    """--resume trusts the run directories: a finished cell is not started again (its row kept, node and all),
+    the unfinished ones train."""
     args = (*quick, "--algos", "ppo", "--envs", HEADING, "--seeds", "0", "1", "2", "--timesteps", "4096")
     proc = subprocess.Popen(sweep_command(cluster, tmp_path, *args), cwd=ROOT, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
@@ -132,25 +138,14 @@ def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, quick, tmp_p
     proc.send_signal(signal.SIGINT)                   # Ctrl-C: Tune stops the trials
     proc.communicate(timeout=120)
     assert 1 <= len(finished) < 3 and not all((r / "final_model.zip").exists() for r in runs)
+    interrupted = {r["trial"]: r for r in json.loads((tmp_path / "sweep.json").read_text())}
     rows = run_sweep(cluster, tmp_path, *args, "--resume")
-    assert [r["status"] for r in rows] == ["TERMINATED"] * 3
+    assert sorted((r["trial"], r["status"]) for r in rows) == [(r.name, "TERMINATED") for r in runs]
     for run, mtime in finished.items():               # finished trials were not trained again
         assert attempts(run) == 1 and (run / "final_model.zip").stat().st_mtime == mtime
+        kept = next(r for r in rows if r["trial"] == run.name)
+        assert kept == interrupted[run.name] and kept["node_ip"] == LOOPBACK
     assert all((r / "final_model.zip").exists() for r in runs)
-
-
-def test_resume_schedules_only_the_unfinished_cells(cluster, quick, tmp_path):
-    """--resume trusts the run directories: a finished cell is not started again (its row kept, node and all),
-    an unfinished one (here a seed added to the command) trains."""
-    first = run_sweep(cluster, tmp_path, *quick, "--algos", "ppo", "--envs", HEADING, "--seeds", "0",
-                      "--timesteps", "2048")
-    rows = run_sweep(cluster, tmp_path, *quick, "--algos", "ppo", "--envs", HEADING, "--seeds", "0", "1",
-                     "--timesteps", "2048", "--resume")
-    assert [(r["trial"], r["status"]) for r in rows] == [("ppo_heading_seed0", "TERMINATED"),
-                                                          ("ppo_heading_seed1", "TERMINATED")]
-    assert rows[0] == first[0] and rows[0]["node_ip"] == LOOPBACK
-    assert attempts(tmp_path / "ppo_heading_seed0") == 1 and attempts(tmp_path / "ppo_heading_seed1") == 1
-    assert rows[1]["timesteps"] >= 2048 and (tmp_path / "ppo_heading_seed1" / "final_model.zip").exists()
 
 
 def test_search_writes_a_yaml_that_train_reads(cluster, quick, tmp_path):

@@ -110,9 +110,9 @@ def test_resume_continues_like_an_uninterrupted_run(tmp_path):
 
     short = {"n_envs": 1, "overrides": TINY_SAC, "progress_bar": False}
     full = train("sac", timesteps=900, seed=3, output=tmp_path / "full", checkpoint_freq=600, **short)
-    part = train("sac", timesteps=900, seed=3, output=tmp_path / "part", checkpoint_freq=600, **short)
-    resumed = train("sac", timesteps=900, seed=3, output=tmp_path / "part",
-                    resume=part / "checkpoints" / "rl_model_600_steps.zip", checkpoint_freq=10**6, **short)
+    # the run as if interrupted after its checkpoint at 600 steps (up to there it is the full run), resumed
+    resumed = train("sac", timesteps=900, seed=3, output=tmp_path / "resumed",
+                    resume=full / "checkpoints" / "rl_model_600_steps.zip", checkpoint_freq=10**6, **short)
     a = SAC.load(full / "final_model.zip").policy.state_dict()
     b = SAC.load(resumed / "final_model.zip").policy.state_dict()
     assert all(torch.allclose(a[k], b[k]) for k in a)
@@ -321,13 +321,12 @@ def test_sbx_backend_trains_resumes_exactly_and_evaluates_like_the_model(tmp_pat
 
     short = {"n_envs": 2, "overrides": TINY_SAC, "progress_bar": False, "backend": "sbx"}
     full = train("sac", timesteps=800, seed=3, output=tmp_path / "full", checkpoint_freq=400, **short)
-    part = train("sac", timesteps=800, seed=3, output=tmp_path / "part", checkpoint_freq=400, **short)
-    resumed = train("sac", timesteps=800, seed=3, output=tmp_path / "part",
-                    resume=part / "checkpoints" / "rl_model_400_steps.zip", checkpoint_freq=10**6, **short)
+    resumed = train("sac", timesteps=800, seed=3, output=tmp_path / "resumed",      # as interrupted at 400
+                    resume=full / "checkpoints" / "rl_model_400_steps.zip", checkpoint_freq=10**6, **short)
     assert backend_of(full / "final_model.zip") == "sbx" and "backend: sbx" in (full / "config.yml").read_text()
     a = SB3Controller("sac", full / "final_model.zip", full / "vecnormalize.pkl")
     b = SB3Controller("sac", resumed / "final_model.zip", resumed / "vecnormalize.pkl")
-    checkpoint = SB3Controller("sac", part / "checkpoints" / "rl_model_400_steps.zip")
+    checkpoint = SB3Controller("sac", full / "checkpoints" / "rl_model_400_steps.zip")
     obs = np.random.default_rng(0).normal(size=(5, a.model.observation_space.shape[0])).astype(np.float32)
     np.testing.assert_array_equal(a.predict(obs)[0], b.predict(obs)[0])       # resumed = uninterrupted
     assert not np.allclose(a.model.predict(obs, deterministic=True)[0],       # and it trained after 400 steps
