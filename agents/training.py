@@ -10,6 +10,7 @@ replay buffer, and the environments' state for an exact resume),
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import math
 import os
@@ -327,6 +328,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     cls = algos[algo]
     if resume:
         paths = _paths(Path(resume).parent, int(CHECKPOINT.search(str(resume)).group(1)))
+        history = RunHistory.until(Path(resume).parent.parent, int(CHECKPOINT.search(str(resume)).group(1)))
         venv = VecNormalize.load(paths["vecnormalize"], venv)
         model = cls.load(paths["model"], env=venv, device=device)
         if paths["replay"].exists() and hasattr(model, "load_replay_buffer"):
@@ -343,13 +345,14 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     model.set_logger(configure(str(run), ["csv", "tensorboard"] + (["stdout"] if verbose else [])))
     checkpoints = run / "checkpoints"
     remove_unfinished_checkpoints(checkpoints)
-    callbacks = CallbackList([
-        EvalCallback(eval_venv, n_eval_episodes=n_eval, eval_freq=eval_freq, log_path=str(run),
-                     best_model_save_path=str(run), deterministic=True, verbose=verbose,
-                     callback_on_new_best=_save_best_normalization(run / "best_vecnormalize.pkl"),
-                     callback_after_eval=None if on_evaluation is None else _after_evaluation(on_evaluation)),
-        _checkpoint_callback(max(1, checkpoint_freq or 5 * eval_freq * n_envs), checkpoints),
-    ])
+    evaluation = EvalCallback(eval_venv, n_eval_episodes=n_eval, eval_freq=eval_freq, log_path=str(run),
+                              best_model_save_path=str(run), deterministic=True, verbose=verbose,
+                              callback_on_new_best=_save_best_normalization(run / "best_vecnormalize.pkl"),
+                              callback_after_eval=None if on_evaluation is None else _after_evaluation(on_evaluation))
+    if resume:
+        history.restore(model.logger, evaluation)
+    callbacks = CallbackList([evaluation, _checkpoint_callback(max(1, checkpoint_freq or 5 * eval_freq * n_envs),
+                                                               checkpoints)])
     remaining = total - model.num_timesteps
     started = time.time()
     try:
@@ -364,6 +367,48 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     model.get_env().save(run / "vecnormalize.pkl")
     (run / "train_time.txt").write_text(f"{time.time() - started:.1f} s for {remaining} steps\n")
     return run
+
+
+class RunHistory:
+    """A run's learning curve up to a checkpoint: its `progress.csv` lines and EvalCallback evaluations
+    at or before the checkpoint's step. A resumed run starts its logs from them (SB3 would start both
+    files afresh, and its best model from no evaluation), so its curve is the uninterrupted run's."""
+
+    def __init__(self, header, lines, evaluations):
+        self.header, self.lines, self.evaluations = header, lines, evaluations
+
+    @classmethod
+    def until(cls, run, steps):
+        header, lines, evaluations = None, [], {}
+        if (run / "progress.csv").exists():
+            text = (run / "progress.csv").read_text().splitlines(keepends=True)
+            rows = csv.DictReader(text)
+            header = rows.fieldnames
+            lines = [line for line, row in zip(text[1:], rows, strict=True)
+                     if float(row["time/total_timesteps"] or "inf") <= steps]
+        if (run / "evaluations.npz").exists():
+            data = np.load(run / "evaluations.npz")
+            kept = data["timesteps"] <= steps
+            evaluations = {key: data[key][kept] for key in data.files}
+        return cls(header, lines, evaluations)
+
+    def restore(self, logger, evaluation):
+        """Write the lines into the logger's new progress.csv and the evaluations into the EvalCallback
+        (its lists, which it saves whole at each evaluation, and its best mean return)."""
+        from stable_baselines3.common.logger import CSVOutputFormat
+
+        for output in logger.output_formats:
+            if isinstance(output, CSVOutputFormat) and self.header:
+                output.keys = list(self.header)         # the format adds columns as rows bring new keys
+                output.file.write(",".join(self.header) + "\n")
+                output.file.writelines(self.lines)
+                output.file.flush()
+        names = {"timesteps": "evaluations_timesteps", "results": "evaluations_results",
+                 "ep_lengths": "evaluations_length", "successes": "evaluations_successes"}
+        for key, values in self.evaluations.items():
+            setattr(evaluation, names[key], [v.tolist() for v in values])
+        if len(self.evaluations.get("results", [])):
+            evaluation.best_mean_reward = float(np.mean(self.evaluations["results"], axis=1).max())
 
 
 def _restore_state(model, venv, path):

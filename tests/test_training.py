@@ -105,17 +105,34 @@ def test_a_run_killed_mid_checkpoint_resumes_from_the_last_whole_one(tmp_path, m
 
 
 def test_resume_continues_like_an_uninterrupted_run(tmp_path):
+    """A run resumed in its own directory (train.py --resume, the sweeps' retries) from its checkpoint ends with
+    the uninterrupted run's weights, learning curve (progress.csv, evaluations.npz) and best model."""
+    import shutil
+
     import torch
     from stable_baselines3 import SAC
 
-    short = {"n_envs": 1, "overrides": TINY_SAC, "progress_bar": False}
+    short = {"n_envs": 1, "overrides": {**TINY_SAC, "eval_freq": 300, "n_eval_episodes": 2}, "progress_bar": False}
     full = train("sac", timesteps=900, seed=3, output=tmp_path / "full", checkpoint_freq=600, **short)
-    # the run as if interrupted after its checkpoint at 600 steps (up to there it is the full run), resumed
-    resumed = train("sac", timesteps=900, seed=3, output=tmp_path / "resumed",
-                    resume=full / "checkpoints" / "rl_model_600_steps.zip", checkpoint_freq=10**6, **short)
-    a = SAC.load(full / "final_model.zip").policy.state_dict()
-    b = SAC.load(resumed / "final_model.zip").policy.state_dict()
-    assert all(torch.allclose(a[k], b[k]) for k in a)
+    # the run as if stopped after its checkpoint at 600 steps (its logs go on past it, to be dropped)
+    shutil.copytree(full, tmp_path / "resumed")
+    for name in ("final_model.zip", "best_model.zip", "train_time.txt"):
+        (tmp_path / "resumed" / name).unlink()
+    resumed = train("sac", timesteps=900, seed=3, output=tmp_path / "resumed", checkpoint_freq=10**6,
+                    resume=tmp_path / "resumed" / "checkpoints" / "rl_model_600_steps.zip", **short)
+    for name in ("final_model.zip", "best_model.zip"):
+        a, b = (SAC.load(run / name).policy.state_dict() for run in (full, resumed))
+        assert all(torch.equal(a[k], b[k]) for k in a)
+    one, two = (np.load(run / "evaluations.npz") for run in (full, resumed))
+    assert list(one["timesteps"]) == [300, 600, 900] and one.files == two.files
+    assert all(np.array_equal(one[k], two[k]) for k in one.files)
+
+    def curve(run):                                  # every column but the wall-clock ones
+        with open(run / "progress.csv") as fh:
+            return [{k: v for k, v in row.items() if k not in ("time/fps", "time/time_elapsed")}
+                    for row in csv.DictReader(fh)]
+
+    assert len(curve(full)) >= 3 and curve(full) == curve(resumed)
 
 
 def test_quick_benchmark_runs_end_to_end(tmp_path):
