@@ -236,6 +236,10 @@ def parse(argv=None):
         parser.error("--cpus-per-trial and --timesteps must be positive")
     if args.optimize and args.timesteps is None:
         parser.error("--optimize needs --timesteps (the search's budget per trial)")
+    if args.hyperparams is not None:        # trials run in Ray's workers, whose working directory is another
+        if not Path(args.hyperparams).is_file():
+            parser.error(f"--hyperparams: no file {args.hyperparams}")
+        args.hyperparams = str(Path(args.hyperparams).resolve())
     return args
 
 

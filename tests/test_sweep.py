@@ -148,6 +148,18 @@ def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, quick, tmp_p
     assert all((r / "final_model.zip").exists() for r in runs)
 
 
+def test_a_relative_hyperparameter_file_reaches_the_trials(tmp_path, monkeypatch):
+    """Trials run in Ray's workers, in another working directory: the file is passed on as an absolute path,
+    and a missing one is an error before anything starts."""
+    from agents.sweep import parse
+
+    monkeypatch.chdir(tmp_path)
+    Path("mine.yml").write_text("{}")
+    assert parse(["--out", "sweep", "--hyperparams", "mine.yml"]).hyperparams == str((tmp_path / "mine.yml").resolve())
+    with pytest.raises(SystemExit):
+        parse(["--out", "sweep", "--hyperparams", "missing.yml"])
+
+
 def test_search_writes_a_yaml_that_train_reads(cluster, quick, tmp_path):
     from agents.training import load_hyperparams
 
