@@ -327,8 +327,9 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
                           action_rate_penalty=None if penalty is None else 0.0)
     cls = algos[algo]
     if resume:
-        paths = _paths(Path(resume).parent, int(CHECKPOINT.search(str(resume)).group(1)))
-        history = RunHistory.until(Path(resume).parent.parent, int(CHECKPOINT.search(str(resume)).group(1)))
+        step = int(CHECKPOINT.search(str(resume)).group(1))
+        paths = _paths(Path(resume).parent, step)
+        history = RunHistory.until(Path(resume).parent.parent, step)      # <run>/checkpoints/<checkpoint>
         venv = VecNormalize.load(paths["vecnormalize"], venv)
         model = cls.load(paths["model"], env=venv, device=device)
         if paths["replay"].exists() and hasattr(model, "load_replay_buffer"):
