@@ -114,9 +114,12 @@ def test_resume_continues_like_an_uninterrupted_run(tmp_path):
 
     short = {"n_envs": 1, "overrides": {**TINY_SAC, "eval_freq": 300, "n_eval_episodes": 2}, "progress_bar": False}
     full = train("sac", timesteps=900, seed=3, output=tmp_path / "full", checkpoint_freq=600, **short)
-    # the run as if stopped after its checkpoint at 600 steps (its logs go on past it, to be dropped)
+    # the run as if stopped after its checkpoint at 600 steps (its logs go on past it, to be dropped; its best
+    # model is the one saved by then, or none yet where the best evaluation came after the checkpoint)
     shutil.copytree(full, tmp_path / "resumed")
-    for name in ("final_model.zip", "best_model.zip", "train_time.txt"):
+    evaluations = np.load(full / "evaluations.npz")
+    best_after_checkpoint = evaluations["timesteps"][np.argmax(evaluations["results"].mean(axis=1))] > 600
+    for name in ("final_model.zip", "train_time.txt", *(("best_model.zip",) if best_after_checkpoint else ())):
         (tmp_path / "resumed" / name).unlink()
     resumed = train("sac", timesteps=900, seed=3, output=tmp_path / "resumed", checkpoint_freq=10**6,
                     resume=tmp_path / "resumed" / "checkpoints" / "rl_model_600_steps.zip", **short)
