@@ -2,20 +2,24 @@
 # (agents/training.py:RUN_KEYS: n_timesteps, n_envs, env_kwargs, normalize, eval_freq, n_eval_episodes,
 # train_on, residual_scale, features, action_rate_penalty) go to stable_baselines3.SAC (or sbx.SAC).
 # 16 envs, 4 gradient steps per vector step (one per 4 transitions), 3-step returns, 128 x 128,
-# learning rate 1e-3; the final runs train with `--backend sbx` (benchmarks/training_speed.py,
-# docs/TRAINING.md). Tried (heading, seed 0): one gradient step per 8 transitions without n-step
+# learning rate 1e-3 (heading: falling linearly from 1e-3 to 0); the final runs train with `--backend sbx`
+# (benchmarks/training_speed.py, docs/TRAINING.md). Tried (heading, seed 0): one gradient step per 8 transitions without n-step
 # returns (plateau near -400, 3-step returns near -290), 5-step returns, 256 x 256 at 3e-4 with
 # tau 0.005, 8 envs.
 Parafoil9DOF-Heading-v0: &defaults
-  # heading: at 0.5M the seeds' mean still rose; at 1M two seeds still gained 5-15 per 0.2M; at 1.5M every
-  # seed is within about 10 of flat over the last 0.4M (docs/TRAINING.md)
+  # heading: at 0.5M the seeds' mean still rose; at 1M two seeds still gained 5-15 per 0.2M; at 1.5M with
+  # the falling rate four seeds move by at most about 10 per 0.2M over the last 0.4M, seed 2 still gains
+  # 9-16 (docs/TRAINING.md)
   n_timesteps: 1500000
   n_envs: 16
   policy: MlpPolicy
   train_on: benchmark
-  env_kwargs: {frame_skip: 5}
+  # heading: PPO heading's 'precision' term x1 and the learning rate falling linearly to 0 (the other tasks
+  # keep the constant rate): 8.37-9.55 deg on validation against 8.85-11.55, every seed better; the
+  # benchmark's IQM 8.28 / 8.38 / 9.2 / 8.77 against 9.26 / 9.44 / 10.5 / 10.2 (docs/TRAINING.md)
+  env_kwargs: {frame_skip: 5, reward_weights: {precision: 1.0}}
   normalize: {norm_obs: true, norm_reward: false}
-  learning_rate: 1.0e-3
+  learning_rate: lin_1.0e-3
   buffer_size: 1000000
   batch_size: 256
   learning_starts: 10000
@@ -33,12 +37,16 @@ Parafoil9DOF-Heading-v0: &defaults
 
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
+  env_kwargs: {frame_skip: 5}
+  learning_rate: 1.0e-3
   n_timesteps: 600000
   gamma: 0.99
   action_rate_penalty: 0
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
+  env_kwargs: {frame_skip: 5}
+  learning_rate: 1.0e-3
   # at 0.6M every seed still rose, at 1.2M they gained 1-6 per 0.2M; at 2M every seed is flat from about
   # 1.2M and the benchmark's misses fell by about a quarter from 1.2M (docs/TRAINING.md)
   n_timesteps: 2000000

@@ -20,6 +20,8 @@ hyperparameters:
       - 8.0
       - 10.0
     frame_skip: 5
+    reward_weights:
+      precision: 1.0
     turbulence_w20:
     - 0.0
     - 15.4
@@ -29,7 +31,7 @@ hyperparameters:
   eval_freq: 40000
   gamma: 0.98
   gradient_steps: 4
-  learning_rate: 0.001
+  learning_rate: lin_1.0e-3
   learning_starts: 10000
   n_envs: 16
   n_eval_episodes: 16
@@ -47,5 +49,5 @@ hyperparameters:
   train_freq: 1
   train_on: benchmark
 n_envs: 16
-seed: 0
+seed: 2
 timesteps: 1500000
