@@ -3,9 +3,9 @@
 # train_on, residual_scale, features, action_rate_penalty) go to stable_baselines3.SAC (or sbx.SAC).
 # 16 envs, 4 gradient steps per vector step (one per 4 transitions), 3-step returns, 128 x 128,
 # learning rate 1e-3 (heading: falling linearly from 1e-3 to 0); the final runs train with `--backend sbx`
-# (benchmarks/training_speed.py, docs/TRAINING.md). Tried (heading, seed 0): one gradient step per 8 transitions without n-step
-# returns (plateau near -400, 3-step returns near -290), 5-step returns, 256 x 256 at 3e-4 with
-# tau 0.005, 8 envs.
+# (benchmarks/training_speed.py, docs/TRAINING.md). Tried (heading, seed 0): one gradient step per 8
+# transitions without n-step returns (plateau near -400, 3-step returns near -290), 5-step returns,
+# 256 x 256 at 3e-4 with tau 0.005, 8 envs.
 Parafoil9DOF-Heading-v0: &defaults
   # heading: at 0.5M the seeds' mean still rose; at 1M two seeds still gained 5-15 per 0.2M; at 1.5M with
   # the falling rate four seeds move by at most about 10 per 0.2M over the last 0.4M, seed 2 still gains
