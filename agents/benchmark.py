@@ -13,6 +13,7 @@ analytic baseline on a paired scenario.
 from __future__ import annotations
 
 import argparse
+import copy
 import json
 import math
 import os
@@ -104,7 +105,7 @@ def controller_for(algo, env_id, model, norm):
         yaw_rate_max = math.radians(hyperparameters["yaw_rate_max_deg"])
         return lambda env: YawRateController(env, algo, model, norm, yaw_rate_max, features)
     agent = SB3Controller(algo, model, norm, features)
-    return lambda env: agent
+    return lambda env: copy.copy(agent)          # the model shared, the memory of previous actions not
 
 
 def algo_label(algo):
@@ -370,8 +371,10 @@ def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_S
             ctl = make(env)
             obs, info = env.reset(seed=base_seed)
             track = [info["state"][0, :3].copy()]
+            start = np.ones(1, dtype=bool)
             while True:
-                action, _ = ctl.predict(obs)
+                action, _ = ctl.predict(obs, episode_start=start)
+                start[:] = False
                 obs, _, term, trunc, info = env.step(action)
                 if term[0] or trunc[0]:
                     track.append(info["final_info"]["state"][0, :3])

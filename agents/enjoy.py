@@ -45,9 +45,10 @@ def main(argv=None):
         env = gym.wrappers.RecordVideo(env, str(args.out.parent), name_prefix=args.out.stem, disable_logger=True,
                                        episode_trigger=lambda k: True)
     obs, info = env.reset(seed=args.seed)
-    total, done = 0.0, False
+    total, done, start = 0.0, False, np.ones(1, dtype=bool)
     while not done:
-        action, _ = agent.predict(obs[None, :])
+        action, _ = agent.predict(obs[None, :], episode_start=start)
+        start[:] = False
         obs, reward, term, trunc, info = env.step(np.asarray(action)[0])
         total += reward
         done = term or trunc

@@ -65,7 +65,9 @@ CHUNK = 64                # rows per network evaluation (SB3Controller.predict)
 
 class SB3Controller:
     """A trained SB3 (or SBX) model with its observation features (`agents.features.Features`, those
-    of its training run) and normalisation."""
+    of its training run) and normalisation. With the `previous_action` feature it remembers its last
+    actions, per row: `episode_start` (SB3's argument) marks the rows whose episode begins (all, on
+    the first call or a batch of another size)."""
 
     def __init__(self, algo, model_path, vecnormalize_path=None, features=None):
         import torch
@@ -76,6 +78,7 @@ class SB3Controller:
 
         self.model = algorithms(backend_of(model_path))[algo].load(model_path, device="cpu")
         self.features = features
+        self._previous = None
         self.norm = None
         if vecnormalize_path is not None:
             with open(vecnormalize_path, "rb") as fh:
@@ -86,15 +89,27 @@ class SB3Controller:
         block of CHUNK rows (zero-padded), so that its action is the same float for float whatever
         the batch size (the linear algebra's rounding depends on the block it is computed in)."""
         obs = np.atleast_2d(observation)
+        previous = None
+        if self.features and self.features.uses_previous_action:
+            previous = self._previous_actions(len(obs), episode_start)
         if self.features:
-            obs = self.features(obs)
+            obs = self.features(obs, previous)
         obs = self.norm.normalize_obs(obs) if self.norm is not None else obs
         obs = np.asarray(obs, dtype=np.float32)
         padded = np.zeros((-(-len(obs) // CHUNK) * CHUNK, obs.shape[1]), dtype=np.float32)
         padded[:len(obs)] = obs
         blocks = padded.reshape(-1, CHUNK, obs.shape[1])
         actions = np.concatenate([self.model.predict(block, deterministic=deterministic)[0] for block in blocks])
+        self._previous = actions[:len(obs)].copy()
         return (actions[0] if np.ndim(observation) == 1 else actions[:len(obs)]), state
+
+    def _previous_actions(self, n, episode_start):
+        previous = self._previous
+        if previous is None or len(previous) != n:
+            return np.zeros((n, *self.model.action_space.shape), dtype=np.float32)
+        if episode_start is not None:
+            previous = np.where(np.reshape(episode_start, (n, 1)), 0.0, previous).astype(np.float32)
+        return previous
 
 
 class RandomController:
@@ -116,7 +131,7 @@ def run_episodes(env, controller, base_seed, max_steps=None):
     returns = np.zeros(n)
     steps = 0
     while not done.all():
-        action, _ = controller.predict(obs, deterministic=True)
+        action, _ = controller.predict(obs, episode_start=np.full(n, steps == 0), deterministic=True)
         obs, reward, term, trunc, info = env.step(action)
         active = ~done
         returns[active] += reward[active]

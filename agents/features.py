@@ -3,7 +3,10 @@
 A run's `features` (a hyperparameter-file key, e.g. `features: [touchdown]`) are appended to every
 observation, in training (`FeatureVecEnv`, under the normalisation) and in evaluation
 (`agents.evaluation.SB3Controller`), so that a saved agent always sees the inputs it was trained on.
-Each feature is a function of one task's observation rows, read by name from its schema.
+Each feature is a function of one task's observation rows, read by name from its schema, except
+`previous_action`, any task's: the agent's own action at the previous step (clipped to the action box
+as the environment applies it; zeros before an episode's first action), which makes the action-rate
+penalty (`agents.shaping`) a function of what the agent observes.
 """
 
 from __future__ import annotations
@@ -34,8 +37,11 @@ def touchdown(obs, schema):
     return np.clip(offset / TOUCHDOWN_SCALE_M, -OBS_BOUND, OBS_BOUND)
 
 
-# name: (the task whose observation it reads, function, number of entries)
-FEATURES = {"touchdown": ("landing_zone", touchdown, 2)}
+PREVIOUS_ACTION = "previous_action"
+
+# name: (the task whose observation it reads, None: any; function of (obs, schema), None: the previous
+# action; number of entries)
+FEATURES = {"touchdown": ("landing_zone", touchdown, 2), PREVIOUS_ACTION: (None, None, 2)}
 
 
 class Features:
@@ -48,7 +54,7 @@ class Features:
         for name in self.names:
             if name not in FEATURES:
                 raise ValueError(f"unknown observation feature {name!r}; choose from {sorted(FEATURES)}")
-            if FEATURES[name][0] != task.name:
+            if FEATURES[name][0] not in (None, task.name):
                 raise ValueError(f"feature {name!r} reads the {FEATURES[name][0]} task's observation, "
                                  f"not {env_id}'s")
         self.env_id = env_id
@@ -60,9 +66,17 @@ class Features:
     def __bool__(self):
         return bool(self.names)
 
-    def __call__(self, obs):
+    @property
+    def uses_previous_action(self):
+        return PREVIOUS_ACTION in self.names
+
+    def __call__(self, obs, previous_action=None):
+        """`previous_action` (a batch of actions) is required when the features include it."""
         obs = np.atleast_2d(obs)
-        extra = [FEATURES[name][1](obs, self.schema) for name in self.names]
+        if self.uses_previous_action and previous_action is None:
+            raise ValueError("the 'previous_action' feature needs the agent's previous actions")
+        extra = [np.clip(np.atleast_2d(previous_action), -1.0, 1.0) if name == PREVIOUS_ACTION
+                 else FEATURES[name][1](obs, self.schema) for name in self.names]
         return np.concatenate([obs, *extra], axis=1).astype(np.float32)
 
     def space(self, space):
@@ -72,11 +86,25 @@ class Features:
 
 class FeatureVecEnv(AppendingVecEnvWrapper):
     """`FeatureVecEnv(venv, Features(env_id, names))`: the vector env with the features appended to
-    its observations (terminal observations included)."""
+    its observations (terminal observations included: their previous action is the episode's last)."""
 
     def __init__(self, venv, features):
         super().__init__(venv, observation_space=features.space(venv.observation_space))
         self.features = features
+        self._previous = np.zeros((venv.num_envs, *venv.action_space.shape), dtype=np.float32)
+
+    def reset(self):
+        self._previous[:] = 0.0
+        return super().reset()
+
+    def step_async(self, actions):
+        self._previous = np.clip(np.asarray(actions, dtype=np.float32).reshape(self._previous.shape), -1.0, 1.0)
+        self.venv.step_async(actions)
 
     def append(self, obs):
-        return self.features(obs)
+        return self.features(obs, self._previous)
+
+    def append_terminal(self, obs, row):
+        terminal = self.features(obs[None], self._previous[row:row + 1])[0]
+        self._previous[row] = 0.0                 # the row's next episode has begun
+        return terminal

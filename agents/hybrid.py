@@ -49,7 +49,7 @@ class ResidualVecEnv(AppendingVecEnvWrapper):
         self._reference_action, _ = self.reference.predict(obs)
         return np.concatenate([obs, self._reference_action], axis=1).astype(np.float32)
 
-    def append_terminal(self, obs):
+    def append_terminal(self, obs, row):
         return np.concatenate([obs, np.zeros(2, dtype=np.float32)])
 
     def step_async(self, actions):
@@ -67,7 +67,7 @@ class ResidualController:
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         reference, _ = self.reference.predict(observation)
         obs = np.concatenate([np.atleast_2d(observation), np.atleast_2d(reference)], axis=1).astype(np.float32)
-        residual, _ = self.agent.predict(obs, deterministic=deterministic)
+        residual, _ = self.agent.predict(obs, episode_start=episode_start, deterministic=deterministic)
         action = combine(np.atleast_2d(reference), residual, self.scale)
         return (action[0] if np.ndim(observation) == 1 else action), state
 
@@ -111,6 +111,7 @@ class YawRateController:
         self.yaw_rate_max = yaw_rate_max
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
-        commands, _ = self.agent.predict(np.atleast_2d(observation), deterministic=deterministic)
+        commands, _ = self.agent.predict(np.atleast_2d(observation), episode_start=episode_start,
+                                         deterministic=deterministic)
         action = inner_loop_actions(self.inner, commands, self.yaw_rate_max)
         return (action[0] if np.ndim(observation) == 1 else action), state

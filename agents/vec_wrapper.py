@@ -30,13 +30,14 @@ def appended_box(space, bound):
 
 class AppendingVecEnvWrapper(PicklableVecEnvWrapper):
     """A wrapper that appends entries to the observations: `append(obs)` maps a batch of the wrapped
-    env's observations to the longer ones, `append_terminal(obs)` one row's terminal observation (the
-    next episode has begun in that row; default: `append` on that row)."""
+    env's observations to the longer ones, `append_terminal(obs, row)` the terminal observation of row
+    `row` (the next episode has begun there; called before `append` on the step's observations;
+    default: `append` on that row)."""
 
     def append(self, obs):
         raise NotImplementedError
 
-    def append_terminal(self, obs):
+    def append_terminal(self, obs, row):
         return self.append(obs[None])[0]
 
     def reset(self):
@@ -45,5 +46,5 @@ class AppendingVecEnvWrapper(PicklableVecEnvWrapper):
     def step_wait(self):
         obs, rewards, dones, infos = self.venv.step_wait()
         for i in np.flatnonzero(dones):
-            infos[i]["terminal_observation"] = self.append_terminal(infos[i]["terminal_observation"])
+            infos[i]["terminal_observation"] = self.append_terminal(infos[i]["terminal_observation"], i)
         return self.append(obs), rewards, dones, infos

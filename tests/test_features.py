@@ -78,3 +78,48 @@ def test_a_residual_run_with_features_checkpoints_and_resumes_exactly(tmp_path):
     assert all(torch.equal(a[k], b[k]) for k in a)
     assert not all(torch.equal(a[k], c[k]) for k in a)          # it trained after the checkpoint
     assert PPO.load(full / "final_model.zip").observation_space.shape == (22,)     # 18 + reference 2 + features 2
+
+
+HEADING = "Parafoil9DOF-Heading-v0"
+
+
+def test_the_previous_action_feature_is_the_last_clipped_action_cleared_when_an_episode_begins():
+    from agents.training import make_venv
+
+    venv = make_venv(HEADING, 2, {"frame_skip": 5, "max_episode_steps": 3}, seed=0, features=["previous_action"])
+    obs = venv.reset()
+    assert obs.shape == (2, venv.observation_space.shape[0]) and np.array_equal(obs[:, -2:], np.zeros((2, 2)))
+    actions = [np.array([[0.5, -0.25], [1.5, -2.0]]), np.array([[-0.1, 0.3], [0.2, 0.9]]),
+               np.array([[0.7, 0.7], [-0.6, 0.4]])]
+    for k, action in enumerate(actions):
+        venv.step_async(action)
+        obs, _, dones, infos = venv.step_wait()
+        if k < 2:
+            assert not dones.any()
+            np.testing.assert_array_equal(obs[:, -2:], np.clip(action, -1, 1).astype(np.float32))
+    assert dones.all()                                   # truncated after 3 steps
+    for i in range(2):                                   # the episode's last action, then a new episode's zeros
+        np.testing.assert_array_equal(infos[i]["terminal_observation"][-2:], action[i].astype(np.float32))
+        assert infos[i]["terminal_observation"].shape == obs.shape[1:]
+    np.testing.assert_array_equal(obs[:, -2:], np.zeros((2, 2)))
+
+
+def test_an_agent_with_the_previous_action_is_evaluated_with_its_own_actions(tmp_path):
+    run = train("sac", HEADING, timesteps=300, n_envs=2, output=tmp_path / "sac", progress_bar=False,
+                overrides={"features": ["previous_action"], "learning_starts": 100, "eval_freq": 10_000})
+    agent = controller_for("sac", HEADING, run / "final_model.zip", run / "vecnormalize.pkl")(None)
+    assert agent.model.observation_space.shape[0] == gym.make(HEADING).observation_space.shape[0] + 2
+    env = gym.make_vec(HEADING, num_envs=3, frame_skip=5)
+    obs, _ = env.reset(seed=1)
+    start = np.ones(3, dtype=bool)
+    first, _ = agent.predict(obs, episode_start=start)
+    again, _ = agent.predict(obs, episode_start=start)
+    np.testing.assert_array_equal(first, again)          # an episode's start forgets the previous actions
+    then, _ = agent.predict(obs, episode_start=~start)   # the same observation after its own first action
+    assert not np.allclose(first, then)
+    # the same inputs as the training env: its previous action appended (zeros at the start)
+    inputs = agent.features(obs, first)
+    np.testing.assert_array_equal(inputs[:, -2:], np.clip(first, -1, 1))
+    rows = evaluate(HEADING, controller_for("sac", HEADING, run / "final_model.zip", run / "vecnormalize.pkl"),
+                    "nominal", 2, 0)
+    assert len(rows) == 2 and all(np.isfinite(r["heading_rms_deg"]) for r in rows)
