@@ -27,7 +27,7 @@ import numpy as np
 import yaml
 
 RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_eval_episodes", "train_on",
-            "residual_scale", "yaw_rate_max_deg", "features", "action_rate_penalty")
+            "residual_scale", "yaw_rate_max_deg", "features", "action_rate_penalty", "actor_smoothness")
 # "<algo>_residual": the algorithm as a residual on the task's reference controller; "<algo>_yawrate": the
 # algorithm as the outer loop of NDI, commanding a yaw rate to its inner loop (agents/hybrid.py)
 ALGOS = ("ppo", "sac", "ppo_residual", "ppo_yawrate")
@@ -300,6 +300,13 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     for suffix, key in HYBRID_KEYS.items():
         if (key in entry) != algo.endswith(suffix):
             raise ValueError(f"{algo}: {key} belongs to the *{suffix} algorithms (and they need it)")
+    smoothness = None
+    if "actor_smoothness" in entry:
+        from agents.smoothness import validate_smoothness
+
+        if (algo, backend) != ("sac", "sbx"):
+            raise ValueError(f"actor_smoothness is a term of SAC's actor on the sbx backend, not {algo} on {backend}")
+        smoothness = validate_smoothness(entry["actor_smoothness"])
     residual = entry.get("residual_scale")
     yaw_rate_max = math.radians(entry["yaw_rate_max_deg"]) if "yaw_rate_max_deg" in entry else None
     total = int(timesteps if timesteps is not None else entry.get("n_timesteps", 100_000))
@@ -326,6 +333,10 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
                           reset_seed=seed + EVAL_SEED_OFFSET, features=features, **hybrid,
                           action_rate_penalty=None if penalty is None else 0.0)
     cls = algos[algo]
+    if smoothness is not None:
+        from agents.smoothness import smooth_sac
+
+        cls = smooth_sac(*smoothness)
     if resume:
         step = int(CHECKPOINT.search(str(resume)).group(1))
         paths = _paths(Path(resume).parent, step)

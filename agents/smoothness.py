@@ -1,0 +1,53 @@
+"""A smoothness term on SAC's actor (SBX backend): CAPS' spatial term (Mysore et al., "Regularizing
+Action Policies for Smooth Control with Reinforcement Learning", ICRA 2021).
+
+`actor_smoothness: {weight: w, noise: s}` in a hyperparameter file adds to the actor's loss
+w * E ||mu(o) - mu(o + N(0, s^2 I))||_2, mu the deterministic action (the squashed mean) and o the
+normalised observation: a policy whose action jumps under a small change of what it sees pays for it.
+The reward is not changed (unlike `agents.shaping`); the critic, the entropy temperature and the saved
+model are SBX's SAC's, so a trained agent loads and acts as any SBX SAC agent does.
+"""
+
+from __future__ import annotations
+
+import math
+
+
+def validate_smoothness(settings):
+    """(weight, noise) of an `actor_smoothness` entry, both finite, weight >= 0 and noise > 0."""
+    if not isinstance(settings, dict) or set(settings) != {"weight", "noise"}:
+        raise ValueError(f"actor_smoothness must be {{weight: w, noise: s}}, got {settings!r}")
+    weight, noise = settings["weight"], settings["noise"]
+    if not all(isinstance(v, (int, float)) and math.isfinite(v) for v in (weight, noise)) or weight < 0 or noise <= 0:
+        raise ValueError(f"actor_smoothness needs a finite weight >= 0 and noise > 0, got {settings!r}")
+    return float(weight), float(noise)
+
+
+def smooth_sac(weight, noise):
+    """SBX's SAC class with the spatial smoothness term (`weight`, `noise`) in its actor loss."""
+    import jax
+    import jax.numpy as jnp
+    from sbx import SAC
+
+    @jax.jit
+    def update_actor(actor_state, qf_state, ent_coef_state, observations, key):
+        # sbx.SAC.update_actor's loss (the entropy-regularised critic value) plus the smoothness term
+        key, dropout_key, noise_key, perturbation_key = jax.random.split(key, 4)
+        perturbed = observations + noise * jax.random.normal(perturbation_key, observations.shape)
+
+        def actor_loss(params):
+            dist = actor_state.apply_fn(params, observations)
+            actions = dist.sample(seed=noise_key)
+            log_prob = dist.log_prob(actions).reshape(-1, 1)
+            q = jnp.min(qf_state.apply_fn(qf_state.params, observations, actions, rngs={"dropout": dropout_key}),
+                        axis=0)
+            ent_coef = ent_coef_state.apply_fn({"params": ent_coef_state.params})
+            jump = jnp.linalg.norm(dist.mode() - actor_state.apply_fn(params, perturbed).mode(), axis=-1)
+            return (ent_coef * log_prob - q).mean() + weight * jump.mean(), -log_prob.mean()
+
+        (loss, entropy), grads = jax.value_and_grad(actor_loss, has_aux=True)(actor_state.params)
+        return actor_state.apply_gradients(grads=grads), qf_state, loss, key, entropy
+
+    return type("SmoothSAC", (SAC,), {"update_actor": staticmethod(update_actor),
+                                      "__doc__": f"SBX SAC with CAPS' spatial smoothness term, weight "
+                                                 f"{weight}, noise {noise} (agents.smoothness)"})

@@ -1,0 +1,42 @@
+"""The smoothness term on SAC's actor (agents/smoothness.py): a smoother map from observation to action."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import parafoil_env  # noqa: F401
+from agents.evaluation import SB3Controller
+from agents.training import train
+
+HEADING = "Parafoil9DOF-Heading-v0"
+TINY = {"learning_starts": 100, "eval_freq": 100_000}
+
+
+def sensitivity(controller, obs, noise=0.1):
+    """Mean |mu(o) - mu(o + noise N(0, I))|_2 over a batch, o the normalised observation."""
+    o = controller.norm.normalize_obs(obs).astype(np.float32)
+    perturbed = (o + noise * np.random.default_rng(0).standard_normal(o.shape)).astype(np.float32)
+    return np.linalg.norm(controller.model.predict(o, deterministic=True)[0]
+                          - controller.model.predict(perturbed, deterministic=True)[0], axis=1).mean()
+
+
+def test_the_smoothness_term_makes_the_actor_less_sensitive_to_its_observation(tmp_path):
+    agents = {}
+    for name, extra in (("plain", {}), ("smooth", {"actor_smoothness": {"weight": 10.0, "noise": 0.1}})):
+        run = train("sac", HEADING, timesteps=1000, n_envs=2, seed=0, output=tmp_path / name, progress_bar=False,
+                    backend="sbx", overrides={**TINY, **extra})
+        agents[name] = SB3Controller("sac", run / "final_model.zip", run / "vecnormalize.pkl")  # SBX's SAC loads it
+    obs, _ = gym.make_vec(HEADING, num_envs=64, frame_skip=5).reset(seed=5)
+    assert sensitivity(agents["smooth"], obs) < 0.3 * sensitivity(agents["plain"], obs)
+
+
+@pytest.mark.parametrize("settings, backend, match", [
+    ({"weight": 1.0, "noise": 0.1}, "sb3", "sbx backend"),
+    ({"weight": -1.0, "noise": 0.1}, "sbx", "weight >= 0"),
+    ({"weight": 1.0, "noise": 0.0}, "sbx", "noise > 0"),
+    ({"weight": 1.0}, "sbx", "weight: w, noise: s"),
+])
+def test_bad_smoothness_settings_are_refused(tmp_path, settings, backend, match):
+    with pytest.raises(ValueError, match=match):
+        train("sac", HEADING, timesteps=10, output=tmp_path / "run", progress_bar=False, backend=backend,
+              overrides={**TINY, "actor_smoothness": settings})
