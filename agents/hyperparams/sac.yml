@@ -34,11 +34,15 @@ Parafoil9DOF-Heading-v0: &defaults
   # heading only (0 below: off): the deterministic policy chattered between brake commands; 0.2 scores
   # 10-10.5 deg in nominal on two seeds against 11.5-13.2 without (docs/TRAINING.md)
   action_rate_penalty: 0.2
+  # heading only ('auto' = -2 below): a target entropy of -4 (SB3's default -dim(action) = -2), a less
+  # noisy policy in training: 7.14-9.18 deg on validation against 8.37-9.55 (docs/TRAINING.md)
+  target_entropy: -4.0
 
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
   env_kwargs: {frame_skip: 5}
   learning_rate: 1.0e-3
+  target_entropy: auto
   n_timesteps: 600000
   gamma: 0.99
   action_rate_penalty: 0
@@ -47,6 +51,7 @@ Parafoil9DOF-LandingZone-v0:
   <<: *defaults
   env_kwargs: {frame_skip: 5}
   learning_rate: 1.0e-3
+  target_entropy: auto
   # at 0.6M every seed still rose, at 1.2M they gained 1-6 per 0.2M; at 2M every seed is flat from about
   # 1.2M and the benchmark's misses fell by about a quarter from 1.2M (docs/TRAINING.md)
   n_timesteps: 2000000

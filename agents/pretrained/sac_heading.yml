@@ -45,6 +45,7 @@ hyperparameters:
     net_arch:
     - 128
     - 128
+  target_entropy: -4.0
   tau: 0.01
   train_freq: 1
   train_on: benchmark
