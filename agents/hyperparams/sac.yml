@@ -35,7 +35,7 @@ Parafoil9DOF-Heading-v0: &defaults
   # 10-10.5 deg in nominal on two seeds against 11.5-13.2 without (docs/TRAINING.md)
   action_rate_penalty: 0.2
   # heading only ('auto' = -2 below): a target entropy of -4 (SB3's default -dim(action) = -2), a less
-  # noisy policy in training: 7.14-9.18 deg on validation against 8.37-9.55 (docs/TRAINING.md)
+  # noisy policy in training: 7.15-9.19 deg on validation against 8.37-9.55 (docs/TRAINING.md)
   target_entropy: -4.0
 
 Parafoil9DOF-HeightLoss-v0:
