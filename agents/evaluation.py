@@ -89,11 +89,9 @@ class SB3Controller:
         block of CHUNK rows (zero-padded), so that its action is the same float for float whatever
         the batch size (the linear algebra's rounding depends on the block it is computed in)."""
         obs = np.atleast_2d(observation)
-        previous = None
-        if self.features and self.features.uses_previous_action:
-            previous = self._previous_actions(len(obs), episode_start)
         if self.features:
-            obs = self.features(obs, previous)
+            uses = self.features.uses_previous_action
+            obs = self.features(obs, self._previous_actions(len(obs), episode_start) if uses else None)
         obs = self.norm.normalize_obs(obs) if self.norm is not None else obs
         obs = np.asarray(obs, dtype=np.float32)
         padded = np.zeros((-(-len(obs) // CHUNK) * CHUNK, obs.shape[1]), dtype=np.float32)
