@@ -23,6 +23,16 @@ def validate_smoothness(settings):
     return float(weight), float(noise)
 
 
+def action_distance(a, b):
+    """||a - b||_2 per row (JAX), its gradient 0 where a == b: jnp.linalg.norm's is NaN there, and a
+    saturated actor's two actions can be equal to the last bit (a NaN gradient makes the actor NaN)."""
+    import jax.numpy as jnp
+
+    squared = jnp.sum((a - b) ** 2, axis=-1)
+    positive = squared > 0
+    return jnp.where(positive, jnp.sqrt(jnp.where(positive, squared, 1.0)), 0.0)
+
+
 def smooth_sac(weight, noise):
     """SBX's SAC class with the spatial smoothness term (`weight`, `noise`) in its actor loss."""
     import jax
@@ -42,7 +52,7 @@ def smooth_sac(weight, noise):
             q = jnp.min(qf_state.apply_fn(qf_state.params, observations, actions, rngs={"dropout": dropout_key}),
                         axis=0)
             ent_coef = ent_coef_state.apply_fn({"params": ent_coef_state.params})
-            jump = jnp.linalg.norm(dist.mode() - actor_state.apply_fn(params, perturbed).mode(), axis=-1)
+            jump = action_distance(dist.mode(), actor_state.apply_fn(params, perturbed).mode())
             return (ent_coef * log_prob - q).mean() + weight * jump.mean(), -log_prob.mean()
 
         (loss, entropy), grads = jax.value_and_grad(actor_loss, has_aux=True)(actor_state.params)

@@ -6,6 +6,7 @@ import pytest
 
 import parafoil_env  # noqa: F401
 from agents.evaluation import SB3Controller
+from agents.smoothness import action_distance
 from agents.training import train
 
 HEADING = "Parafoil9DOF-Heading-v0"
@@ -28,6 +29,19 @@ def test_the_smoothness_term_makes_the_actor_less_sensitive_to_its_observation(t
         agents[name] = SB3Controller("sac", run / "final_model.zip", run / "vecnormalize.pkl")  # SBX's SAC loads it
     obs, _ = gym.make_vec(HEADING, num_envs=64, frame_skip=5).reset(seed=5)
     assert sensitivity(agents["smooth"], obs) < 0.3 * sensitivity(agents["plain"], obs)
+
+
+def test_the_distance_has_a_finite_gradient_where_the_actions_are_equal():
+    """A saturated actor gives equal actions for o and o + noise; a NaN gradient there ended a run with NaN
+    actions (weight 10, heading, at 0.2M steps)."""
+    import jax
+    import jax.numpy as jnp
+
+    a = jnp.array([[1.0, -1.0], [0.3, 0.2]])
+    b = jnp.array([[1.0, -1.0], [0.0, 0.6]])
+    assert np.allclose(action_distance(a, b), [0.0, 0.5])
+    grad = jax.grad(lambda x: action_distance(x, b).sum())(a)
+    assert np.allclose(grad, [[0.0, 0.0], [0.6, -0.8]])
 
 
 @pytest.mark.parametrize("settings, backend, match", [
