@@ -72,11 +72,11 @@ class SB3Controller:
     def __init__(self, algo, model_path, vecnormalize_path=None, features=None):
         import torch
 
-        from agents.training import algorithms, backend_of
+        from agents.training import algorithms, backend_of, load_model
 
         torch.set_num_threads(1)        # results to the last digit need a fixed thread count (training uses 1)
 
-        self.model = algorithms(backend_of(model_path))[algo].load(model_path, device="cpu")
+        self.model = load_model(algorithms(backend_of(model_path))[algo], model_path, device="cpu")
         self.features = features
         self._previous = None
         self.norm = None

@@ -65,6 +65,18 @@ def backend_of(model_path):
     return "sbx" if module.split(".")[0] == "sbx" else "sb3"
 
 
+def load_model(cls, path, **kwargs):
+    """`cls.load(path, **kwargs)` without the warning SB3 gives for a model saved with n-step returns: its
+    buffer class and `replay_buffer_kwargs` (n_steps, gamma) are saved with it and the loaded model keeps
+    them, but `_setup_model` reads the saved class as a custom one and says `n_steps` is ignored."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=r"`n_steps=\d+` is ignored because a custom `replay_buffer_class` "
+                                                  r"\(`NStepReplayBuffer`\)")
+        return cls.load(path, **kwargs)
+
+
 def run_name(algo, env_id, seed):
     """The run directory's name, `<algo>_<task>_seed<k>` ("ppo_heightloss_seed0")."""
     from parafoil_env.envs import task_for
@@ -342,7 +354,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
         paths = _paths(Path(resume).parent, step)
         history = RunHistory.until(Path(resume).parent.parent, step)      # <run>/checkpoints/<checkpoint>
         venv = VecNormalize.load(paths["vecnormalize"], venv)
-        model = cls.load(paths["model"], env=venv, device=device)
+        model = load_model(cls, paths["model"], env=venv, device=device)
         if paths["replay"].exists() and hasattr(model, "load_replay_buffer"):
             model.load_replay_buffer(paths["replay"])
         _restore_state(model, venv, paths["state"])

@@ -12,7 +12,7 @@ import pytest
 
 from agents import benchmark
 from agents.evaluation import CHUNK, evaluate
-from agents.training import load_hyperparams, train
+from agents.training import load_hyperparams, load_model, train
 from baselines.policies import NDIHeadingPolicy
 from parafoil_env.envs.tasks.heading import min_time_error
 
@@ -72,6 +72,17 @@ def test_training_writes_models_logs_and_checkpoints(tmp_path):
     for name in ("final_model.zip", "vecnormalize.pkl", "progress.csv", "config.yml"):
         assert (run / name).exists()
     assert list((run / "checkpoints").glob("rl_model_500_steps.zip"))
+    # sac.yml's 3-step returns survive a load, without SB3's warning that they are ignored
+    import warnings
+
+    from stable_baselines3 import SAC
+    from stable_baselines3.common.buffers import NStepReplayBuffer
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        model = load_model(SAC, run / "final_model.zip")
+    assert isinstance(model.replay_buffer, NStepReplayBuffer)
+    assert (model.replay_buffer.n_steps, model.replay_buffer.gamma) == (3, 0.98)
 
 
 def test_a_run_killed_mid_checkpoint_resumes_from_the_last_whole_one(tmp_path, monkeypatch):
@@ -124,7 +135,7 @@ def test_resume_continues_like_an_uninterrupted_run(tmp_path):
     resumed = train("sac", timesteps=900, seed=3, output=tmp_path / "resumed", checkpoint_freq=10**6,
                     resume=tmp_path / "resumed" / "checkpoints" / "rl_model_600_steps.zip", **short)
     for name in ("final_model.zip", "best_model.zip"):
-        a, b = (SAC.load(run / name).policy.state_dict() for run in (full, resumed))
+        a, b = (load_model(SAC, run / name).policy.state_dict() for run in (full, resumed))
         assert all(torch.equal(a[k], b[k]) for k in a)
     one, two = (np.load(run / "evaluations.npz") for run in (full, resumed))
     assert list(one["timesteps"]) == [300, 600, 900] and one.files == two.files
