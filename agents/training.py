@@ -41,6 +41,10 @@ CHECKPOINT = re.compile(r"rl_model_(\d+)_steps\.zip$")
 PARTIAL = ".partial"  # a checkpoint's model file while the checkpoint is being written
 
 
+class TrainingDiverged(RuntimeError):
+    """A run that stopped because its policy's outputs were no longer finite (not a bad argument)."""
+
+
 def algorithms(backend="sb3"):
     """{name in ALGOS: its class} in one of BACKENDS."""
     if backend == "sb3":
@@ -382,6 +386,12 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     try:
         if remaining > 0:
             model.learn(remaining, callback=callbacks, progress_bar=progress_bar, reset_num_timesteps=not resume)
+    except ValueError as err:       # the environment refusing a NaN action, torch a NaN distribution parameter
+        last = latest_checkpoint(run)
+        raise TrainingDiverged(f"training stopped at {model.num_timesteps} steps: {str(err).splitlines()[0]}\n"
+                               "non-finite actions or network outputs: the training diverged (try a lower learning "
+                               "rate or another seed); last checkpoint: "
+                               f"{last if last is not None else 'none'}") from err
     except KeyboardInterrupt:
         path = save_checkpoint(model, checkpoints)
         print(f"\ninterrupted at {model.num_timesteps} steps; checkpoint saved: {path}\n"
@@ -482,6 +492,9 @@ def main(argv=None):
                     backend=args.backend)
     except (ValueError, FileNotFoundError) as err:
         parser.error(str(err))
+    except TrainingDiverged as err:
+        print(f"{parser.prog}: {err}", file=sys.stderr)
+        return 1
     print(f"run directory: {run}")
     return 0
 

@@ -3,6 +3,7 @@
 import csv
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -64,6 +65,19 @@ def test_a_linear_learning_rate_falls_to_zero_over_the_run_and_loads_with_the_mo
     assert model.lr_schedule(1.0) == pytest.approx(1e-3) and model.lr_schedule(0.0) == 0.0
     with pytest.raises(ValueError, match="'lin_<start>'"):
         train("ppo", timesteps=64, output=tmp_path / "bad", progress_bar=False, overrides={"clip_range": "lin_x"})
+
+
+def test_a_diverging_run_stops_with_a_clear_message(tmp_path):
+    """A learning rate of 1e6 makes PPO's network NaN within a few updates: train.py says the training
+    diverged, at which step, and where its last checkpoint is (exit 1, no usage message)."""
+    hyper = tmp_path / "diverging.yml"
+    hyper.write_text("Parafoil9DOF-Heading-v0: {base: ppo, learning_rate: 1.0e+6, n_steps: 64, batch_size: 64}\n")
+    proc = subprocess.run([sys.executable, "train.py", "--algo", "ppo", "--timesteps", "2048", "--n-envs", "2",
+                           "--hyperparams", str(hyper), "--output", str(tmp_path / "run"), "--no-progress"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 1 and "usage:" not in proc.stderr
+    assert re.search(r"training stopped at \d+ steps: .*\n.*the training diverged .* last checkpoint: none",
+                     proc.stderr), proc.stderr[-2000:]
 
 
 def test_training_writes_models_logs_and_checkpoints(tmp_path):
