@@ -1,11 +1,13 @@
-"""A smoothness term on SAC's actor (SBX backend): CAPS' spatial term (Mysore et al., "Regularizing
-Action Policies for Smooth Control with Reinforcement Learning", ICRA 2021).
+"""A smoothness term on SAC's actor: CAPS' spatial term (Mysore et al., "Regularizing Action Policies for
+Smooth Control with Reinforcement Learning", ICRA 2021), on either backend.
 
 `actor_smoothness: {weight: w, noise: s}` in a hyperparameter file adds to the actor's loss
 w * E ||mu(o) - mu(o + N(0, s^2 I))||_2, mu the deterministic action (the squashed mean) and o the
 normalised observation: a policy whose action jumps under a small change of what it sees pays for it.
 The reward is not changed (unlike `agents.shaping`); the critic, the entropy temperature and the saved
-model are SBX's SAC's, so a trained agent loads and acts as any SBX SAC agent does.
+model are SAC's own, so a trained agent loads and acts as any SAC agent of its backend does.
+On SBX the term is evaluated on the actor loss's batch; on SB3 (whose `train` has no place for another
+loss) on a batch of its own from the replay buffer, its gradient added before each actor step.
 """
 
 from __future__ import annotations
@@ -33,8 +35,34 @@ def action_distance(a, b):
     return jnp.where(positive, jnp.sqrt(jnp.where(positive, squared, 1.0)), 0.0)
 
 
-def smooth_sac(weight, noise):
-    """SBX's SAC class with the spatial smoothness term (`weight`, `noise`) in its actor loss."""
+def smooth_sac(weight, noise, backend="sbx"):
+    """The backend's SAC class with the spatial smoothness term (`weight`, `noise`) in its actor loss."""
+    return (_smooth_sbx_sac if backend == "sbx" else _smooth_sb3_sac)(weight, noise)
+
+
+def _smooth_sb3_sac(weight, noise):
+    import torch
+    from stable_baselines3 import SAC
+
+    def _setup_model(self):
+        SAC._setup_model(self)
+        self.actor.optimizer.register_step_pre_hook(self._add_smoothness_gradient)
+
+    def _add_smoothness_gradient(self, optimizer, args, kwargs):
+        # the actor loss's gradient is in place when its optimizer steps: the term's is added to it
+        observations = self.replay_buffer.sample(self.batch_size, env=self._vec_normalize_env).observations
+        with torch.enable_grad():
+            mode = self.actor(observations, deterministic=True)
+            perturbed = self.actor(observations + noise * torch.randn_like(observations), deterministic=True)
+            (weight * torch.linalg.vector_norm(mode - perturbed, dim=-1).mean()).backward()
+
+    return type("SmoothSAC", (SAC,), {"_setup_model": _setup_model,
+                                      "_add_smoothness_gradient": _add_smoothness_gradient,
+                                      "__doc__": f"SB3 SAC with CAPS' spatial smoothness term, weight "
+                                                 f"{weight}, noise {noise} (agents.smoothness)"})
+
+
+def _smooth_sbx_sac(weight, noise):
     import jax
     import jax.numpy as jnp
     from sbx import SAC

@@ -320,8 +320,8 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     if "actor_smoothness" in entry:
         from agents.smoothness import validate_smoothness
 
-        if (algo, backend) != ("sac", "sbx"):
-            raise ValueError(f"actor_smoothness is a term of SAC's actor on the sbx backend, not {algo} on {backend}")
+        if algo != "sac":
+            raise ValueError(f"actor_smoothness is a term of SAC's actor, not of {algo}")
         smoothness = validate_smoothness(entry["actor_smoothness"])
     residual = entry.get("residual_scale")
     yaw_rate_max = math.radians(entry["yaw_rate_max_deg"]) if "yaw_rate_max_deg" in entry else None
@@ -352,7 +352,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     if smoothness is not None:
         from agents.smoothness import smooth_sac
 
-        cls = smooth_sac(*smoothness)
+        cls = smooth_sac(*smoothness, backend)
     if resume:
         step = int(CHECKPOINT.search(str(resume)).group(1))
         paths = _paths(Path(resume).parent, step)

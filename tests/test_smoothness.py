@@ -21,12 +21,13 @@ def sensitivity(controller, obs, noise=0.1):
                           - controller.model.predict(perturbed, deterministic=True)[0], axis=1).mean()
 
 
-def test_the_smoothness_term_makes_the_actor_less_sensitive_to_its_observation(tmp_path):
+@pytest.mark.parametrize("backend", ["sbx", "sb3"])
+def test_the_smoothness_term_makes_the_actor_less_sensitive_to_its_observation(tmp_path, backend):
     agents = {}
     for name, extra in (("plain", {}), ("smooth", {"actor_smoothness": {"weight": 10.0, "noise": 0.1}})):
         run = train("sac", HEADING, timesteps=1000, n_envs=2, seed=0, output=tmp_path / name, progress_bar=False,
-                    backend="sbx", overrides={**TINY, **extra})
-        agents[name] = SB3Controller("sac", run / "final_model.zip", run / "vecnormalize.pkl")  # SBX's SAC loads it
+                    backend=backend, overrides={**TINY, **extra})
+        agents[name] = SB3Controller("sac", run / "final_model.zip", run / "vecnormalize.pkl")  # plain SAC loads it
     obs, _ = gym.make_vec(HEADING, num_envs=64, frame_skip=5).reset(seed=5)
     assert sensitivity(agents["smooth"], obs) < 0.3 * sensitivity(agents["plain"], obs)
 
@@ -42,15 +43,21 @@ def test_the_distance_has_a_finite_gradient_where_the_actions_are_equal():
     assert np.allclose(action_distance(a, b), [0.0, 0.5])
     grad = jax.grad(lambda x: action_distance(x, b).sum())(a)
     assert np.allclose(grad, [[0.0, 0.0], [0.6, -0.8]])
+    # SB3's (torch's vector_norm)
+    import torch
+
+    a = torch.tensor(np.asarray(a), requires_grad=True)
+    torch.linalg.vector_norm(a - torch.tensor(np.asarray(b)), dim=-1).sum().backward()
+    assert np.allclose(a.grad.numpy(), [[0.0, 0.0], [0.6, -0.8]])
 
 
-@pytest.mark.parametrize("settings, backend, match", [
-    ({"weight": 1.0, "noise": 0.1}, "sb3", "sbx backend"),
-    ({"weight": -1.0, "noise": 0.1}, "sbx", "weight >= 0"),
-    ({"weight": 1.0, "noise": 0.0}, "sbx", "noise > 0"),
-    ({"weight": 1.0}, "sbx", "weight: w, noise: s"),
+@pytest.mark.parametrize("settings, algo, match", [
+    ({"weight": 1.0, "noise": 0.1}, "ppo", "not of ppo"),
+    ({"weight": -1.0, "noise": 0.1}, "sac", "weight >= 0"),
+    ({"weight": 1.0, "noise": 0.0}, "sac", "noise > 0"),
+    ({"weight": 1.0}, "sac", "weight: w, noise: s"),
 ])
-def test_bad_smoothness_settings_are_refused(tmp_path, settings, backend, match):
+def test_bad_smoothness_settings_are_refused(tmp_path, settings, algo, match):
     with pytest.raises(ValueError, match=match):
-        train("sac", HEADING, timesteps=10, output=tmp_path / "run", progress_bar=False, backend=backend,
-              overrides={**TINY, "actor_smoothness": settings})
+        train(algo, HEADING, timesteps=10, output=tmp_path / "run", progress_bar=False, backend="sbx",
+              overrides={**({} if algo == "ppo" else TINY), "actor_smoothness": settings})
