@@ -1,7 +1,7 @@
 """A smoothness term on SAC's actor: CAPS' spatial term (Mysore et al., "Regularizing Action Policies for
 Smooth Control with Reinforcement Learning", ICRA 2021), on either backend.
 
-`actor_smoothness: {weight: w, noise: s}` in a hyperparameter file adds to the actor's loss
+`actor_smoothness: {weight: w, noise: s}` in a hyperparameter file (null: off) adds to the actor's loss
 w * E ||mu(o) - mu(o + N(0, s^2 I))||_2, mu the deterministic action (the squashed mean) and o the
 normalised observation: a policy whose action jumps under a small change of what it sees pays for it.
 The reward is not changed (unlike `agents.shaping`); the critic, the entropy temperature and the saved

@@ -317,7 +317,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
         if (key in entry) != algo.endswith(suffix):
             raise ValueError(f"{algo}: {key} belongs to the *{suffix} algorithms (and they need it)")
     smoothness = None
-    if "actor_smoothness" in entry:
+    if entry.get("actor_smoothness") is not None:         # null: off
         from agents.smoothness import validate_smoothness
 
         if algo != "sac":

@@ -1,6 +1,7 @@
 # SAC hyperparameters per environment (rl-zoo3 style). Keys other than the run's own
 # (agents/training.py:RUN_KEYS: n_timesteps, n_envs, env_kwargs, normalize, eval_freq, n_eval_episodes,
-# train_on, residual_scale, features, action_rate_penalty) go to stable_baselines3.SAC (or sbx.SAC).
+# train_on, residual_scale, features, action_rate_penalty, actor_smoothness) go to stable_baselines3.SAC (or
+# sbx.SAC).
 # 16 envs, 4 gradient steps per vector step (one per 4 transitions), 3-step returns, 128 x 128,
 # learning rate 1e-3 (heading: falling linearly from 1e-3 to 0); the final runs train with `--backend sbx`
 # (benchmarks/training_speed.py, docs/TRAINING.md). Tried (heading, seed 0): one gradient step per 8
@@ -37,6 +38,10 @@ Parafoil9DOF-Heading-v0: &defaults
   # heading only ('auto' = -2 below): a target entropy of -4 (SB3's default -dim(action) = -2), a less
   # noisy policy in training: 7.15-9.19 deg on validation against 8.37-9.55 (docs/TRAINING.md)
   target_entropy: -4.0
+  # heading only (null below: off): CAPS' spatial smoothness term on the actor (agents/smoothness.py),
+  # against the dither: 7.82-8.99 deg on validation against 7.15-9.19 (four seeds better, 8.21 against 8.43 on
+  # average), brake travel 14-39 per nominal episode against 91-134; weight 10 smoother and worse (docs/TRAINING.md)
+  actor_smoothness: {weight: 3.0, noise: 0.05}
 
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
@@ -46,6 +51,7 @@ Parafoil9DOF-HeightLoss-v0:
   n_timesteps: 600000
   gamma: 0.99
   action_rate_penalty: 0
+  actor_smoothness: null
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
@@ -57,3 +63,4 @@ Parafoil9DOF-LandingZone-v0:
   n_timesteps: 2000000
   gamma: 0.99
   action_rate_penalty: 0
+  actor_smoothness: null

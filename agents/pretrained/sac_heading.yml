@@ -3,6 +3,9 @@ backend: sbx
 env_id: Parafoil9DOF-Heading-v0
 hyperparameters:
   action_rate_penalty: 0.2
+  actor_smoothness:
+    noise: 0.05
+    weight: 3.0
   batch_size: 256
   buffer_size: 1000000
   env_kwargs:
@@ -50,5 +53,5 @@ hyperparameters:
   train_freq: 1
   train_on: benchmark
 n_envs: 16
-seed: 2
+seed: 0
 timesteps: 1500000
