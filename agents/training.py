@@ -397,6 +397,8 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
         print(f"\ninterrupted at {model.num_timesteps} steps; checkpoint saved: {path}\n"
               f"continue with: python train.py --algo {algo} --env {env_id} --resume {path} --output {run}")
         return run
+    finally:
+        model.logger.close()        # progress.csv and the TensorBoard file, whole on disk
     model.save(run / "final_model.zip")
     model.get_env().save(run / "vecnormalize.pkl")
     (run / "train_time.txt").write_text(f"{time.time() - started:.1f} s for {remaining} steps\n")

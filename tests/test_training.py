@@ -80,9 +80,13 @@ def test_a_diverging_run_stops_with_a_clear_message(tmp_path):
                      proc.stderr), proc.stderr[-2000:]
 
 
+@pytest.mark.filterwarnings("error::ResourceWarning", "error::pytest.PytestUnraisableExceptionWarning")
 def test_training_writes_models_logs_and_checkpoints(tmp_path):
+    import gc
+
     run = train("sac", timesteps=700, n_envs=1, output=tmp_path / "sac", progress_bar=False, checkpoint_freq=500,
                 overrides=TINY_SAC)
+    gc.collect()                    # the logs are closed when train returns (no unclosed-file warning here)
     for name in ("final_model.zip", "vecnormalize.pkl", "progress.csv", "config.yml"):
         assert (run / name).exists()
     assert list((run / "checkpoints").glob("rl_model_500_steps.zip"))
