@@ -9,8 +9,7 @@
 # 256 x 256 at 3e-4 with tau 0.005, 8 envs.
 Parafoil9DOF-Heading-v0: &defaults
   # heading: at 0.5M the seeds' mean still rose; at 1M two seeds still gained 5-15 per 0.2M; at 1.5M with
-  # the falling rate four seeds move by at most about 10 per 0.2M over the last 0.4M, seed 2 still gains
-  # 9-16 (docs/TRAINING.md)
+  # the settings below four seeds still gain 4-16 per 0.2M over the last 0.4M (docs/TRAINING.md)
   n_timesteps: 1500000
   n_envs: 16
   policy: MlpPolicy
