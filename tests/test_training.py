@@ -265,7 +265,8 @@ def test_enjoy_renders_a_rollout(tmp_path):
     from agents import enjoy
 
     for algo in ("ppo", "ppo_yawrate"):             # a hybrid flies with its analytic part bound to the env
-        run = train(algo, timesteps=256, n_envs=2, output=tmp_path / algo, progress_bar=False)
+        run = train(algo, timesteps=256, n_envs=2, output=tmp_path / algo, progress_bar=False,
+                    overrides={"batch_size": 64})            # a divisor of the 2 x 128-step rollout
         enjoy.main(["--algo", algo, "--model", str(run / "final_model.zip"), "--out", str(tmp_path / f"{algo}.png")])
         image = np.asarray(Image.open(tmp_path / f"{algo}.png"))
         assert image.ndim == 3 and image.std() > 0
