@@ -37,10 +37,13 @@ def action_distance(a, b):
 
 def smooth_sac(weight, noise, backend="sbx"):
     """The backend's SAC class with the spatial smoothness term (`weight`, `noise`) in its actor loss."""
-    return (_smooth_sbx_sac if backend == "sbx" else _smooth_sb3_sac)(weight, noise)
+    base, members = (_sbx_members if backend == "sbx" else _sb3_members)(weight, noise)
+    doc = f"{backend.upper()} SAC with CAPS' spatial smoothness term, weight {weight}, noise {noise} (agents.smoothness)"
+    return type("SmoothSAC", (base,), {**members, "__doc__": doc})
 
 
-def _smooth_sb3_sac(weight, noise):
+def _sb3_members(weight, noise):
+    """SB3's SAC and the methods that add the term's gradient before each step of its actor's optimizer."""
     import torch
     from stable_baselines3 import SAC
 
@@ -56,13 +59,11 @@ def _smooth_sb3_sac(weight, noise):
             perturbed = self.actor(observations + noise * torch.randn_like(observations), deterministic=True)
             (weight * torch.linalg.vector_norm(mode - perturbed, dim=-1).mean()).backward()
 
-    return type("SmoothSAC", (SAC,), {"_setup_model": _setup_model,
-                                      "_add_smoothness_gradient": _add_smoothness_gradient,
-                                      "__doc__": f"SB3 SAC with CAPS' spatial smoothness term, weight "
-                                                 f"{weight}, noise {noise} (agents.smoothness)"})
+    return SAC, {"_setup_model": _setup_model, "_add_smoothness_gradient": _add_smoothness_gradient}
 
 
-def _smooth_sbx_sac(weight, noise):
+def _sbx_members(weight, noise):
+    """SBX's SAC and its `update_actor` with the term in the actor's loss."""
     import jax
     import jax.numpy as jnp
     from sbx import SAC
@@ -86,6 +87,4 @@ def _smooth_sbx_sac(weight, noise):
         (loss, entropy), grads = jax.value_and_grad(actor_loss, has_aux=True)(actor_state.params)
         return actor_state.apply_gradients(grads=grads), qf_state, loss, key, entropy
 
-    return type("SmoothSAC", (SAC,), {"update_actor": staticmethod(update_actor),
-                                      "__doc__": f"SBX SAC with CAPS' spatial smoothness term, weight "
-                                                 f"{weight}, noise {noise} (agents.smoothness)"})
+    return SAC, {"update_actor": staticmethod(update_actor)}

@@ -6,6 +6,7 @@ import math
 import re
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -91,8 +92,6 @@ def test_training_writes_models_logs_and_checkpoints(tmp_path):
         assert (run / name).exists()
     assert list((run / "checkpoints").glob("rl_model_500_steps.zip"))
     # sac.yml's 3-step returns survive a load, without SB3's warning that they are ignored
-    import warnings
-
     from stable_baselines3 import SAC
     from stable_baselines3.common.buffers import NStepReplayBuffer
 
