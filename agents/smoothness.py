@@ -38,7 +38,7 @@ def action_distance(a, b):
 def smooth_sac(weight, noise, backend="sbx"):
     """The backend's SAC class with the spatial smoothness term (`weight`, `noise`) in its actor loss."""
     base, members = (_sbx_members if backend == "sbx" else _sb3_members)(weight, noise)
-    doc = f"{backend.upper()} SAC with CAPS' spatial smoothness term, weight {weight}, noise {noise} (agents.smoothness)"
+    doc = f"{backend.upper()} SAC with CAPS' smoothness term, weight {weight}, noise {noise} (agents.smoothness)"
     return type("SmoothSAC", (base,), {**members, "__doc__": doc})
 
 
