@@ -10,7 +10,9 @@
 A trial is one `agents.training.train` run in `DIR/<algo>_<task>_seed<k>/` (the layout `train.py`
 writes, so `python -m agents.benchmark --runs DIR` evaluates a sweep). Trials checkpoint with
 train.py's own checkpoints; Ray's failure config retries a trial whose worker or node dies, and the
-retry resumes from the run directory's newest checkpoint (on storage every node sees). Ray Tune's
+retry resumes from the run directory's newest checkpoint (on storage every node sees). A run that
+diverged leaves its message in `diverged.txt`, and its retries end at once with it: a resume is exact,
+so training again would diverge again at the same step. Ray Tune's
 experiment state lives in `DIR/tune/`; `DIR/sweep.json` lists every trial with its status, final
 evaluation and wall-clock. Scheduling and retries are Ray's. A run directory is the record of whether its
 run finished: a matrix sweep's `--resume` schedules the cells whose run is unfinished and nothing else
@@ -29,10 +31,11 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from agents.training import ALGOS, BACKENDS, latest_checkpoint, load_hyperparams, run_name, train
+from agents.training import ALGOS, BACKENDS, TrainingDiverged, latest_checkpoint, load_hyperparams, run_name, train
 
 EXPERIMENT = "tune"
 MAX_FAILURES = 3
+DIVERGED = "diverged.txt"      # in a run directory: the message of its divergence
 # Optuna search spaces (rl-zoo3's usual ranges, narrowed to what fits these tasks)
 SEARCH_SPACES = {
     "ppo": {"learning_rate": ("loguniform", 1e-4, 1e-3), "n_steps": ("choice", [128, 256, 512]),
@@ -54,6 +57,8 @@ def run_trial(config):
     run.mkdir(parents=True, exist_ok=True)
     with open(run / "attempts.txt", "a") as fh:            # one line per start: retries are visible
         fh.write(f"{time.time():.3f} {os.getpid()}\n")
+    if (run / DIVERGED).exists():
+        raise TrainingDiverged(f"{(run / DIVERGED).read_text()}\nnot trained again (remove {run} to retrain it)")
     started = time.time()
     timesteps = config["timesteps"]                         # None: the hyperparameter file's budget
     if not finished(run):
@@ -66,10 +71,14 @@ def run_trial(config):
         def report(steps, mean_reward):
             tune.report({"eval_mean_reward": mean_reward, "timesteps": steps})
 
-        train(algo, env_id, timesteps, seed, hyperparams=config.get("hyperparams"), output=run,
-              resume=latest_checkpoint(run), progress_bar=False, overrides=overrides,
-              env_kwargs=config.get("env_kwargs"), threads=int(config["cpus"]), on_evaluation=report,
-              checkpoint_freq=config.get("checkpoint_freq"), backend=config.get("backend", "sb3"))
+        try:
+            train(algo, env_id, timesteps, seed, hyperparams=config.get("hyperparams"), output=run,
+                  resume=latest_checkpoint(run), progress_bar=False, overrides=overrides,
+                  env_kwargs=config.get("env_kwargs"), threads=int(config["cpus"]), on_evaluation=report,
+                  checkpoint_freq=config.get("checkpoint_freq"), backend=config.get("backend", "sb3"))
+        except TrainingDiverged as err:
+            (run / DIVERGED).write_text(str(err))
+            raise
     tune.report({**final_evaluation(run), "trial_wall_s": time.time() - started, "run_dir": str(run)})
 
 
@@ -168,9 +177,12 @@ def summarize(results, out, kept=()):
 
 
 def row(name, status, config, metrics, out, error=None):
-    """One trial's sweep.json row; a finished run's evaluations are read from its directory."""
+    """One trial's sweep.json row; a finished run's evaluations are read from its directory, a diverged
+    run's error is its message."""
     if finished(out / name):
         metrics = {**metrics, **final_evaluation(out / name)}
+    if (out / name / DIVERGED).exists():
+        error = (out / name / DIVERGED).read_text()
     return {"trial": name, "status": status, "algo": config["algo"], "env_id": config["env_id"],
             "seed": config["seed"], "node_ip": metrics.get("node_ip"),
             "eval_mean_reward": metrics.get("eval_mean_reward"),

@@ -148,6 +148,24 @@ def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, quick, tmp_p
     assert all((r / "final_model.zip").exists() for r in runs)
 
 
+def test_the_retries_of_a_diverged_trial_do_not_train_again(cluster, tmp_path):
+    """PPO at a learning rate of 1e6 diverges; Tune retries the trial (its failure config), and each retry
+    ends at once with the run's message instead of training to the same divergence again."""
+    from agents.sweep import MAX_FAILURES
+
+    hyper = tmp_path / "diverging.yml"
+    hyper.write_text(f"{HEADING}: {{base: ppo, learning_rate: 1.0e+6, n_steps: 64, batch_size: 64, n_envs: 2, "
+                     "n_eval_episodes: 2}\n")
+    rows = run_sweep(cluster, tmp_path / "sweep", "--algos", "ppo", "--envs", HEADING, "--seeds", "0",
+                     "--timesteps", "2048", "--hyperparams", str(hyper))
+    assert [r["status"] for r in rows] == ["ERROR"]
+    assert rows[0]["error"].startswith("training stopped at ") and "the training diverged" in rows[0]["error"]
+    run = tmp_path / "sweep" / "ppo_heading_seed0"
+    starts = [float(line.split()[0]) for line in (run / "attempts.txt").read_text().splitlines()]
+    assert len(starts) == 1 + MAX_FAILURES                   # retried ...
+    assert (run / "config.yml").stat().st_mtime < starts[1]   # ... and train() (which writes it first) ran once
+
+
 def test_a_relative_hyperparameter_file_reaches_the_trials(tmp_path, monkeypatch):
     """Trials run in Ray's workers, in another working directory: the file is passed on as an absolute path,
     and a missing one is an error before anything starts."""
