@@ -83,11 +83,13 @@ def pretrained_path(algo, env_id):
 
 
 def training_hyperparameters(model_path):
-    """The resolved hyperparameters of a model's training run: its run's config.yml, or <pretrained>.yml."""
+    """The resolved hyperparameters of a model's training run: its run's config.yml (beside it, or the run's
+    for a periodic checkpoint in <run>/checkpoints/), or <pretrained>.yml."""
     import yaml
 
     model_path = Path(model_path)
-    for config in (model_path.with_name("config.yml"), model_path.with_suffix(".yml")):
+    run = model_path.parent.parent if model_path.parent.name == "checkpoints" else model_path.parent
+    for config in (run / "config.yml", model_path.with_suffix(".yml")):
         if config.exists():
             return yaml.safe_load(config.read_text())["hyperparameters"]
     raise FileNotFoundError(f"no config.yml beside {model_path} to read its training settings from")
