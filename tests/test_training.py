@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from agents import benchmark
 from agents.evaluation import CHUNK, evaluate
@@ -91,6 +92,9 @@ def test_training_writes_models_logs_and_checkpoints(tmp_path):
     for name in ("final_model.zip", "vecnormalize.pkl", "progress.csv", "config.yml"):
         assert (run / name).exists()
     assert list((run / "checkpoints").glob("rl_model_500_steps.zip"))
+    # a periodic checkpoint is evaluated with its run's settings
+    assert benchmark.training_hyperparameters(run / "checkpoints" / "rl_model_500_steps.zip") == \
+        yaml.safe_load((run / "config.yml").read_text())["hyperparameters"]
     # sac.yml's 3-step returns survive a load, without SB3's warning that they are ignored
     from stable_baselines3 import SAC
     from stable_baselines3.common.buffers import NStepReplayBuffer
