@@ -8,7 +8,8 @@ where a curve flattens; this scores each periodic checkpoint (`<run>/checkpoints
 with its normalisation) and the final model with the benchmark's primary score (lower is better) in
 every condition, on the validation scenarios (`agents.benchmark.VALIDATION_SEED`, disjoint from the test
 scenarios), as `benchmarks/ablation.py` scores final models. Prints one markdown row per checkpoint:
-the mean per condition and over the conditions.
+the mean per condition and over the conditions. Where the learning rate falls over the run (`lin_...`), a
+checkpoint is not what a shorter budget would give (its rate has not reached 0 there).
 """
 
 import argparse
