@@ -184,7 +184,8 @@ def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=
     return VecMonitor(venv, info_keywords=("is_success",) if "Heading" not in env_id else ())
 
 
-def _paths(directory, steps):
+def checkpoint_paths(directory, steps):
+    """The files of the checkpoint at `steps` in a checkpoints directory: model, vecnormalize, replay, state."""
     d = Path(directory)
     return {"model": d / f"rl_model_{steps}_steps.zip", "vecnormalize": d / f"rl_model_vecnormalize_{steps}_steps.pkl",
             "replay": d / f"rl_model_replay_buffer_{steps}_steps.pkl", "state": d / f"rl_model_state_{steps}_steps.pkl"}
@@ -196,7 +197,7 @@ def save_checkpoint(model, directory):
     `latest_checkpoint` would pick with its other files missing."""
     import torch
 
-    paths = _paths(directory, model.num_timesteps)
+    paths = checkpoint_paths(directory, model.num_timesteps)
     Path(directory).mkdir(parents=True, exist_ok=True)
     partial = paths["model"].with_name(paths["model"].name + PARTIAL)
     model.save(partial)
@@ -221,7 +222,7 @@ def remove_unfinished_checkpoints(directory):
     `.zip.partial` and, where no whole model file of that step exists, the step's other files (a resumed
     or restarted run starts from a clean checkpoint folder)."""
     for partial in Path(directory).glob(f"rl_model_*_steps.zip{PARTIAL}"):
-        others = _paths(directory, int(CHECKPOINT.search(partial.stem).group(1)))
+        others = checkpoint_paths(directory, int(CHECKPOINT.search(partial.stem).group(1)))
         model = others.pop("model")
         for path in [partial, *([] if model.exists() else others.values())]:
             path.unlink(missing_ok=True)
@@ -355,7 +356,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
         cls = smooth_sac(*smoothness, backend)
     if resume:
         step = int(CHECKPOINT.search(str(resume)).group(1))
-        paths = _paths(Path(resume).parent, step)
+        paths = checkpoint_paths(Path(resume).parent, step)
         history = RunHistory.until(Path(resume).parent.parent, step)      # <run>/checkpoints/<checkpoint>
         venv = VecNormalize.load(paths["vecnormalize"], venv)
         model = load_model(cls, paths["model"], env=venv, device=device)

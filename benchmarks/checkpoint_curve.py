@@ -21,7 +21,7 @@ import yaml
 
 from agents.benchmark import PRIMARY, VALIDATION_SEED, controller_for, score
 from agents.evaluation import CONDITIONS, evaluate
-from agents.training import CHECKPOINT
+from agents.training import CHECKPOINT, checkpoint_paths
 from parafoil_env.envs import task_for
 
 
@@ -33,7 +33,7 @@ def checkpoints(run, from_steps=0):
         match = CHECKPOINT.search(model.name)
         if match is None or int(match.group(1)) < from_steps:
             continue
-        norm = model.with_name(f"rl_model_vecnormalize_{match.group(1)}_steps.pkl")
+        norm = checkpoint_paths(model.parent, match.group(1))["vecnormalize"]
         if norm.exists():
             found.append((int(match.group(1)), model, norm))
     config = yaml.safe_load((Path(run) / "config.yml").read_text())
