@@ -29,11 +29,14 @@ from agents.evaluation import (
     CONDITIONS,
     FRAME_SKIP,
     REFERENCES,
+    AgentFactory,
     RandomController,
     SB3Controller,
+    env_options_of,
     evaluate,
     in_processes,
     make_eval_env,
+    observation_options,
 )
 from agents.features import Features
 from agents.hybrid import ResidualController, YawRateController
@@ -100,14 +103,15 @@ def controller_for(algo, env_id, model, norm):
     residual hybrid flies on its reference, a yaw-rate hybrid through NDI's inner loop)."""
     hyperparameters = training_hyperparameters(model)
     features = Features(env_id, hyperparameters.get("features", ()))
+    options = observation_options(hyperparameters.get("env_kwargs"))
     if algo.endswith("_residual"):
         scale = float(hyperparameters["residual_scale"])
-        return lambda env: ResidualController(env, algo, model, norm, scale, env_id, features)
+        return AgentFactory(lambda env: ResidualController(env, algo, model, norm, scale, env_id, features), options)
     if algo.endswith("_yawrate"):
         yaw_rate_max = math.radians(hyperparameters["yaw_rate_max_deg"])
-        return lambda env: YawRateController(env, algo, model, norm, yaw_rate_max, features)
+        return AgentFactory(lambda env: YawRateController(env, algo, model, norm, yaw_rate_max, features), options)
     agent = SB3Controller(algo, model, norm, features)
-    return lambda env: copy.copy(agent)          # the model shared, the memory of previous actions not
+    return AgentFactory(lambda env: copy.copy(agent), options)  # the model shared, the previous actions not
 
 
 def algo_label(algo):
@@ -369,7 +373,7 @@ def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_S
                                                          n_validation)[:1]:
                 makers[label] = controller_for(algo, env_id, model, norm)
         for name, make in makers.items():
-            env = make_eval_env(env_id, 1, "nominal", frame_skip)
+            env = make_eval_env(env_id, 1, "nominal", frame_skip, env_options_of(make))
             ctl = make(env)
             obs, info = env.reset(seed=base_seed)
             track = [info["state"][0, :3].copy()]

@@ -38,9 +38,10 @@ def main(argv=None):
         norm = model.with_suffix(".pkl")
     if not model.exists():
         parser.error(f"no model at {model}; train one with python train.py --algo {args.algo} --env {args.env}")
-    env = gym.make(args.env, render_mode="rgb_array", frame_skip=FRAME_SKIP)
-    # with its training run's features; a hybrid's analytic part bound to the env
-    agent = controller_for(args.algo, args.env, model, norm)(env)
+    # with its training run's features and observation keywords; a hybrid's analytic part bound to the env
+    make = controller_for(args.algo, args.env, model, norm)
+    env = gym.make(args.env, render_mode="rgb_array", frame_skip=FRAME_SKIP, **make.env_options)
+    agent = make(env)
     if args.out.suffix == ".mp4":
         env = gym.wrappers.RecordVideo(env, str(args.out.parent), name_prefix=args.out.stem, disable_logger=True,
                                        episode_trigger=lambda k: True)

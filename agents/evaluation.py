@@ -53,11 +53,39 @@ REFERENCES = {
 }
 
 
-def make_eval_env(env_id, n, condition, frame_skip=FRAME_SKIP):
+# The env keywords that change what an agent observes (`air_data`): an agent flies in its training
+# run's, whatever the condition.
+OBSERVATION_KEYWORDS = ("air_data",)
+
+
+def observation_options(env_kwargs):
+    """The entries of a run's `env_kwargs` that its agent's evaluation envs must share."""
+    return {k: env_kwargs[k] for k in OBSERVATION_KEYWORDS if k in (env_kwargs or {})}
+
+
+class AgentFactory:
+    """env -> a trained agent's controller (`make(env)`), and the env keywords of what it observes
+    (`env_options`, `observation_options` of its run), which every env it is evaluated in takes."""
+
+    def __init__(self, make, env_options=None):
+        self.make = make
+        self.env_options = dict(env_options or {})
+
+    def __call__(self, env):
+        return self.make(env)
+
+
+def make_eval_env(env_id, n, condition, frame_skip=FRAME_SKIP, env_options=None):
     """The native vector env (same-step autoreset) of one benchmark condition (a name of
-    `CONDITIONS`, or the env options of another)."""
+    `CONDITIONS`, or the env options of another), with a controller's `env_options` on top."""
     options = CONDITIONS[condition] if isinstance(condition, str) else condition
-    return gym.make_vec(env_id, num_envs=n, autoreset_mode="SAME_STEP", frame_skip=frame_skip, **options)
+    return gym.make_vec(env_id, num_envs=n, autoreset_mode="SAME_STEP", frame_skip=frame_skip,
+                        **{**options, **(env_options or {})})
+
+
+def env_options_of(make_controller):
+    """The env keywords a controller factory's observations need (none for the analytic controllers)."""
+    return getattr(make_controller, "env_options", None)
 
 
 CHUNK = 64                # rows per network evaluation (SB3Controller.predict)
@@ -196,7 +224,7 @@ def ideal_turn(sim):
 
 def evaluate(env_id, make_controller, condition, n_episodes, base_seed, frame_skip=FRAME_SKIP):
     """Per-episode metrics of one controller on `n_episodes` fixed scenarios."""
-    env = make_eval_env(env_id, n_episodes, condition, frame_skip)
+    env = make_eval_env(env_id, n_episodes, condition, frame_skip, env_options_of(make_controller))
     controller = make_controller(env)
     series, finals, returns = run_episodes(env, controller, base_seed)
     task = task_for(env_id).name

@@ -209,6 +209,30 @@ def test_turbulence_range_is_drawn_per_episode_and_a_fixed_intensity_draws_nothi
             gym.make_vec("Parafoil9DOF-Heading-v0", num_envs=2, turbulence_w20=bad)
 
 
+def test_local_air_data_is_the_air_the_canopy_flies_in():
+    """air_data="local": the observed airspeed, alpha_p and beta_p are relative to the steady wind plus the
+    gusts. The canopy weathervanes into its local air, so in turbulence those angles stay near the glide's
+    while the angles to the steady wind carry the gusts; without turbulence the two are the same."""
+    def air_data(kind, w20, steps=60):
+        env = gym.make_vec("Parafoil9DOF-Heading-v0", num_envs=8, frame_skip=5, wind_speed=(0.0, 8.0),
+                           turbulence_w20=w20, air_data=kind)
+        obs, _ = env.reset(seed=11)
+        rows = []
+        for _ in range(steps):
+            obs, *_ = env.step(np.zeros((8, 2), dtype=np.float32))
+            rows.append(obs[:, 5:8].copy())          # alpha_p, beta_p, airspeed
+        return np.array(rows)
+
+    calm = [air_data(kind, 0.0) for kind in ("steady", "local")]
+    assert np.array_equal(*calm)
+    steady, local = (air_data(kind, 15.4) for kind in ("steady", "local"))
+    spread = lambda a: a[10:].std(axis=(0, 1))                             # noqa: E731
+    assert np.all(spread(local)[:2] < 0.5 * spread(steady)[:2])            # alpha and beta
+    assert not np.allclose(steady, local)
+    with pytest.raises(ValueError, match="air_data"):
+        gym.make_vec("Parafoil9DOF-Heading-v0", num_envs=2, air_data="gps")
+
+
 def test_pickle_round_trip_continues_identically():
     env = gym.make("Parafoil9DOF-HeightLoss-v0")
     env.reset(seed=5)

@@ -368,6 +368,21 @@ def test_an_agents_episode_does_not_depend_on_the_batch_it_is_evaluated_in(tmp_p
         == many
 
 
+def test_an_agent_is_evaluated_with_the_air_data_it_was_trained_on(tmp_path):
+    from agents.evaluation import AgentFactory
+
+    heading = "Parafoil9DOF-Heading-v0"
+    run = train("ppo", heading, 256, n_envs=2, output=tmp_path / "ppo", progress_bar=False,
+                overrides={"n_steps": 64, "batch_size": 128, "n_epochs": 1}, env_kwargs={"air_data": "local"})
+    make = benchmark.controller_for("ppo", heading, run / "final_model.zip", run / "vecnormalize.pkl")
+    assert make.env_options == {"air_data": "local"}
+    seen = []
+    spy = AgentFactory(lambda env: seen.append(env.unwrapped.engine.air_data) or make(env), make.env_options)
+    local = evaluate(heading, spy, "strong", 2, 300_000)
+    steady = evaluate(heading, make.make, "strong", 2, 300_000)       # the same agent, the default air data
+    assert seen == ["local"] and local != steady
+
+
 def test_sbx_backend_trains_resumes_exactly_and_evaluates_like_the_model(tmp_path):
     from agents.evaluation import SB3Controller
     from agents.training import backend_of

@@ -80,6 +80,9 @@ def _step_outcome(TERMS, w, CODE, t, t_max, REWARD, TERMINATED, TRUNCATED):
         TRUNCATED[i] = not TERMINATED[i] and t[i] >= t_max - _TIME_EPS
 
 
+AIR_DATA = ("steady", "local")
+
+
 def turbulence_range(turbulence_w20):
     """Dryden intensity W20 (m/s) as a (low, high) range: a number is fixed, a pair is drawn per episode."""
     try:
@@ -98,11 +101,17 @@ class Engine:
 
     `task`: an env id, a task name or a `Task` subclass. The time limit is
     `max_episode_seconds` (default: the task's), capped at `max_episode_steps`
-    steps of this frame skip when given (as Gymnasium's TimeLimit caps `make`)."""
+    steps of this frame skip when given (as Gymnasium's TimeLimit caps `make`).
+    `air_data`: what the observed airspeed, angle of attack and sideslip (Eqs. 18-19) are relative
+    to: "steady" (default) the steady wind, gusts left out; "local" the local air at the canopy,
+    steady wind plus turbulence (`Simulator.WT`), what an air-data probe reads and NDI inverts."""
 
     def __init__(self, task, n, frame_skip=1, brake_rate=1.0, wind_speed=None, turbulence_w20=0.0,
                  domain_randomization=None, reward_weights=None, params=None, max_episode_seconds=None,
-                 max_episode_steps=None, **task_options):
+                 max_episode_steps=None, air_data="steady", **task_options):
+        if air_data not in AIR_DATA:
+            raise ValueError(f"air_data must be one of {AIR_DATA}, got {air_data!r}")
+        self.air_data = air_data
         task_cls = task if isinstance(task, type) else task_for(task)
         self.task = task_cls(**task_options)
         schema = self.task.schema
@@ -192,7 +201,8 @@ class Engine:
 
     def _evaluate(self):
         s = self.sim
-        self.task.evaluate(s.X, s.B, s.W, s.P, self.TASK, s.t, self.OBS, self.TERMS, self.METRICS, self.CODE,
+        air = s.WT if self.air_data == "local" else s.W
+        self.task.evaluate(s.X, s.B, air, s.P, self.TASK, s.t, self.OBS, self.TERMS, self.METRICS, self.CODE,
                            self.SUCCESS)
 
     def step(self, actions, rngs, hold=None):

@@ -37,7 +37,7 @@ COMMON_OBS = (
     Obs("r_p", "r_p", "canopy yaw rate, rad/s"),
     Obs("alpha_p", "alpha_p", "canopy angle of attack (Eq. 18), rad", 0.25 * math.pi, scale_text="(pi/4)"),
     Obs("beta_p", "beta_p", "canopy sideslip (Eq. 19), rad", math.pi / 12.0, scale_text="(pi/12)"),
-    Obs("airspeed", "V_p", "canopy airspeed (steady-wind relative), m/s", 10.0, 10.0),
+    Obs("airspeed", "V_p", "canopy airspeed (to the air `air_data` names), m/s", 10.0, 10.0),
     Obs("sink_rate", "w_c", "sink rate of the joint, m/s", 10.0),
     Obs("swing_roll", "(phi_b - phi_p)", "payload swing in roll, rad", 0.25 * math.pi, scale_text="(pi/4)"),
     Obs("swing_pitch", "(theta_b - theta_p)", "payload swing in pitch, rad", 0.25 * math.pi, scale_text="(pi/4)"),
