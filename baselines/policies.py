@@ -17,9 +17,10 @@ import numpy as np
 
 from baselines.glide_polar import glide_polar
 from baselines.ndi import NDIController
-from baselines.wind_estimate import WindEstimator, measure
+from baselines.wind_estimate import measure
 from parafoil_env.envs.core import glide_trim
 from parafoil_env.envs.engine import actions_from_brakes
+from parafoil_env.wind import WindEstimator
 
 
 def _engine(env):
@@ -34,7 +35,7 @@ def _engine(env):
 class EnginePolicy:
     """Common part: one NDI controller per sub-environment, a wind source, actions from
     (delta_s, delta_a). `wind`: "oracle" (the steady wind the environment draws, an ideal
-    estimate) or "estimated" (`wind_estimate.WindEstimator` on the sensors' wind triangle).
+    estimate) or "estimated" (`parafoil_env.wind.WindEstimator` on the sensors' wind triangle).
     `plant`: "nominal" (NDI inverts the nominal model, as a real system would) or "known" (an
     oracle of the model: NDI inverts each episode's own plant, which differs under domain
     randomisation; the precision landing guidance plans with that plant too)."""

@@ -17,6 +17,7 @@ along the canopy's heading (u), to its right (v) and down (w).
 
 import math
 
+import numpy as np
 from numba import njit
 
 FT = 0.3048
@@ -57,3 +58,42 @@ def dryden_step(s, noise, airspeed, height_m, w20, dt):
     s[0] += dt / tau * (sigma_u * math.sqrt(2.0 * tau / math.pi) * eta * noise[0] - s[0])
     return (s[0], _second_order(s, 1, sigma_u, l_u, speed, eta * noise[1], dt),
             _second_order(s, 3, sigma_w, l_w, speed, eta * noise[2], dt))
+
+
+class WindEstimator:
+    """First-order low-pass (time constant `tau_s`, one step per `dt`) of a wind measurement per row
+    (the wind triangle's local air motion): the steady wind a guided system estimates from its sensors.
+    Restarted per episode, a row starts from its first measurement. `gust_sigma(i)` is row i's RMS of
+    the measurement about the estimate (horizontal), the same low-pass applied to its square: how
+    turbulent the air is."""
+
+    def __init__(self, n, dt, tau_s=10.0):
+        self.tau_s = tau_s
+        self.set_dt(dt)
+        self.estimate = np.zeros((n, 3))
+        self.gust_var = np.zeros(n)
+        self.started = np.zeros(n, dtype=bool)
+
+    def set_dt(self, dt):
+        """Seconds between measurements."""
+        self.alpha = min(1.0, dt / self.tau_s)
+
+    def gust_sigma(self, i):
+        """Row i's gust RMS (m/s)."""
+        return math.sqrt(self.gust_var[i])
+
+    def restart(self, i):
+        self.started[i] = False
+
+    def update(self, measured, rows=None):
+        """Take one measurement per row (N, 3), in the rows of the mask `rows` (default all); a
+        restarted row starts from its first measurement."""
+        taking = np.ones(len(self.started), dtype=bool) if rows is None else np.asarray(rows, dtype=bool)
+        fresh, going = taking & ~self.started, taking & self.started
+        self.estimate[fresh] = measured[fresh]
+        self.gust_var[fresh] = 0.0
+        deviation = measured[going] - self.estimate[going]
+        self.gust_var[going] += self.alpha * (np.sum(deviation[:, :2] ** 2, axis=1) - self.gust_var[going])
+        self.estimate[going] += self.alpha * deviation
+        self.started[taking] = True
+        return self.estimate

@@ -54,9 +54,10 @@ def test_same_seed_same_rollout_other_seed_differs(env_id):
 
 
 @pytest.mark.parametrize("env_id", IDS)
-def test_vector_env_equals_scalar_envs_through_autoreset(env_id):
+@pytest.mark.parametrize("air_data", ["steady", "estimated"])
+def test_vector_env_equals_scalar_envs_through_autoreset(env_id, air_data):
     n, steps = 3, 260
-    kw = {"max_episode_seconds": 2.0, "turbulence_w20": 4.0}
+    kw = {"max_episode_seconds": 2.0, "turbulence_w20": 4.0, "air_data": air_data}
     vec = gym.make_vec(env_id, num_envs=n, autoreset_mode="SAME_STEP", **kw)
     assert isinstance(vec, ParafoilVectorEnv)
     scalars = [gym.make(env_id, **kw) for _ in range(n)]
@@ -209,26 +210,35 @@ def test_turbulence_range_is_drawn_per_episode_and_a_fixed_intensity_draws_nothi
             gym.make_vec("Parafoil9DOF-Heading-v0", num_envs=2, turbulence_w20=bad)
 
 
-def test_local_air_data_is_the_air_the_canopy_flies_in():
-    """air_data="local": the observed airspeed, alpha_p and beta_p are relative to the steady wind plus the
-    gusts. The canopy weathervanes into its local air, so in turbulence those angles stay near the glide's
-    while the angles to the steady wind carry the gusts; without turbulence the two are the same."""
+def test_the_observed_air_data_are_relative_to_the_air_asked_for():
+    """air_data: "local", the local air (steady wind plus gusts): the canopy weathervanes into it, so in
+    turbulence those angles stay near the glide's while the angles to the steady wind ("steady") carry the
+    gusts; "estimated", the sensors' low-passed estimate of the steady wind, the analytic controllers' own
+    estimate, carries the gusts too. Without turbulence all three are the same."""
+    from baselines.policies import NDIHeadingPolicy
+
     def air_data(kind, w20, steps=60):
         env = gym.make_vec("Parafoil9DOF-Heading-v0", num_envs=8, frame_skip=5, wind_speed=(0.0, 8.0),
                            turbulence_w20=w20, air_data=kind)
+        ndi = NDIHeadingPolicy(env, wind="estimated")
         obs, _ = env.reset(seed=11)
         rows = []
         for _ in range(steps):
+            ndi.predict(obs)                         # updates its wind estimate from the sensors
+            if kind == "estimated":
+                assert np.array_equal(env.unwrapped.engine.wind_estimator.estimate, ndi.estimator.estimate)
             obs, *_ = env.step(np.zeros((8, 2), dtype=np.float32))
             rows.append(obs[:, 5:8].copy())          # alpha_p, beta_p, airspeed
         return np.array(rows)
 
-    calm = [air_data(kind, 0.0) for kind in ("steady", "local")]
-    assert np.array_equal(*calm)
-    steady, local = (air_data(kind, 15.4) for kind in ("steady", "local"))
+    kinds = ("steady", "local", "estimated")
+    calm = [air_data(kind, 0.0) for kind in kinds]
+    assert np.array_equal(calm[0], calm[1]) and np.array_equal(calm[0], calm[2])
+    steady, local, estimated = (air_data(kind, 15.4) for kind in kinds)
     spread = lambda a: a[10:].std(axis=(0, 1))                             # noqa: E731
     assert np.all(spread(local)[:2] < 0.5 * spread(steady)[:2])            # alpha and beta
-    assert not np.allclose(steady, local)
+    assert np.all(spread(local)[:2] < 0.5 * spread(estimated)[:2])
+    assert not np.allclose(steady, estimated)
     with pytest.raises(ValueError, match="air_data"):
         gym.make_vec("Parafoil9DOF-Heading-v0", num_envs=2, air_data="gps")
 

@@ -10,13 +10,14 @@ from baselines.landing import PrecisionLandingPolicy
 from baselines.ndi import NDIController
 from baselines.plant_identification import PlantBank, PlantIdentifier
 from baselines.touchdown import TouchdownPredictor
-from baselines.wind_estimate import WindEstimator, measure
+from baselines.wind_estimate import measure
 from parafoil_env import ParafoilModel
 from parafoil_env.dynamics import wrap_angle
 from parafoil_env.envs.core import Simulator, glide_trim
 from parafoil_env.envs.engine import actions_from_brakes
 from parafoil_env.envs.tasks.base import payload_height_and_velocity
 from parafoil_env.trim import find_trim
+from parafoil_env.wind import WindEstimator
 
 LANDING = "Parafoil9DOF-LandingZone-v0"
 

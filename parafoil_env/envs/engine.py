@@ -15,6 +15,7 @@ from numba import njit
 from parafoil_env.envs.core import Simulator, is_integer, validate_randomization
 from parafoil_env.envs.tasks import END_REASONS, RUNNING, task_for
 from parafoil_env.model import DELTA_A_MAX, DT
+from parafoil_env.wind import WindEstimator
 
 _TIME_EPS = 1e-9
 
@@ -80,7 +81,7 @@ def _step_outcome(TERMS, w, CODE, t, t_max, REWARD, TERMINATED, TRUNCATED):
         TRUNCATED[i] = not TERMINATED[i] and t[i] >= t_max - _TIME_EPS
 
 
-AIR_DATA = ("steady", "local")
+AIR_DATA = ("steady", "local", "estimated")
 
 
 def turbulence_range(turbulence_w20):
@@ -104,7 +105,10 @@ class Engine:
     steps of this frame skip when given (as Gymnasium's TimeLimit caps `make`).
     `air_data`: what the observed airspeed, angle of attack and sideslip (Eqs. 18-19) are relative
     to: "steady" (default) the steady wind, gusts left out; "local" the local air at the canopy,
-    steady wind plus turbulence (`Simulator.WT`), what an air-data probe reads and NDI inverts."""
+    steady wind plus turbulence (`Simulator.WT`), what an air-data probe reads and NDI inverts;
+    "estimated" the steady wind as the sensors estimate it, the local air low-passed per step
+    (`WindEstimator`, as the analytic controllers' `wind="estimated"`), so that the gusts show
+    without the environment's steady wind (an oracle)."""
 
     def __init__(self, task, n, frame_skip=1, brake_rate=1.0, wind_speed=None, turbulence_w20=0.0,
                  domain_randomization=None, reward_weights=None, params=None, max_episode_seconds=None,
@@ -145,6 +149,7 @@ class Engine:
         self._reward = np.zeros(n)
         self._terminated = np.zeros(n, dtype=np.bool_)
         self._truncated = np.zeros(n, dtype=np.bool_)
+        self.wind_estimator = WindEstimator(n, self.dt) if air_data == "estimated" else None
 
     @property
     def dt(self):
@@ -158,6 +163,8 @@ class Engine:
     @frame_skip.setter
     def frame_skip(self, value):
         self.sim.set_frame_skip(value)
+        if self.wind_estimator is not None:
+            self.wind_estimator.set_dt(self.dt)
 
     @property
     def time_limit_s(self):
@@ -197,11 +204,18 @@ class Engine:
             if lo < hi:                           # a range: this episode's intensity (a fixed one draws nothing)
                 self.sim.W20[i] = rng.uniform(lo, hi)
             self.task.reset_row(self.sim, self.TASK, i, rng, self.randomization, wind)
+        if self.wind_estimator is not None:
+            restarted = np.zeros(self.n, dtype=bool)
+            for i in rows:
+                restarted[i] = True
+                self.wind_estimator.restart(i)
+            self.wind_estimator.update(self.sim.WT, restarted)
         self._evaluate()
 
     def _evaluate(self):
         s = self.sim
-        air = s.WT if self.air_data == "local" else s.W
+        air = self.wind_estimator.estimate if self.wind_estimator is not None else \
+            s.WT if self.air_data == "local" else s.W
         self.task.evaluate(s.X, s.B, air, s.P, self.TASK, s.t, self.OBS, self.TERMS, self.METRICS, self.CODE,
                            self.SUCCESS)
 
@@ -212,6 +226,8 @@ class Engine:
         active = None if hold is None else ~hold
         self.task.pre_step(self.sim, self.TASK, rngs, active)
         self.sim.advance(self.commands, rngs, active)
+        if self.wind_estimator is not None:
+            self.wind_estimator.update(self.sim.WT, active)
         self._evaluate()
         _step_outcome(self.TERMS, self._w, self.CODE, self.sim.t, self.time_limit_s, self._reward,
                       self._terminated, self._truncated)

@@ -151,7 +151,8 @@ def env_docstring(task):
     `wind_speed` (low, high) m/s, steady, random direction; `turbulence_w20` (0: off)
     Dryden intensity, wind speed at 20 ft in m/s, or a (low, high) range drawn per episode; `air_data`
     ("steady") what the observed airspeed, alpha_p and beta_p are relative to: "steady" the steady
-    wind, "local" the local air, turbulence included (what an air-data probe reads); `domain_randomization`
+    wind, "local" the local air, turbulence included (what an air-data probe reads), "estimated" the
+    sensors' low-passed estimate of the steady wind (the analytic controllers'); `domain_randomization`
     {{"payload_mass": (lo, hi), "rigging_deg": (lo, hi), "lift_scale": (lo, hi),
     "drag_scale": (lo, hi)}} drawn per episode; `reward_weights`; `params` a
     `ParafoilParams`; `max_episode_seconds` (the time limit, the same for every
