@@ -23,7 +23,10 @@ Parafoil9DOF-Heading-v0: &defaults
   clip_range: 0.2
   ent_coef: 0.0
   policy_kwargs: {net_arch: [128, 128], log_std_init: -1.0}
-  env_kwargs: {frame_skip: 5, reward_weights: {precision: 1.0}}
+  # heading: the air data relative to the sensors' estimate of the steady wind (air_data: estimated, the
+  # references' own; the default reads the environment's steady wind): 7.11 deg on validation against 7.19,
+  # the mean of five seeds (docs/TRAINING.md)
+  env_kwargs: {frame_skip: 5, reward_weights: {precision: 1.0}, air_data: estimated}
   eval_freq: 100000
   n_eval_episodes: 16
 

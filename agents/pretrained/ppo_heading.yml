@@ -6,6 +6,7 @@ hyperparameters:
   clip_range: 0.2
   ent_coef: 0.0
   env_kwargs:
+    air_data: estimated
     domain_randomization:
       drag_scale:
       - 0.95
@@ -31,7 +32,7 @@ hyperparameters:
   eval_freq: 100000
   gae_lambda: 0.95
   gamma: 0.98
-  learning_rate: lin_3e-4
+  learning_rate: lin_3.0e-4
   n_envs: 64
   n_epochs: 5
   n_eval_episodes: 16
@@ -48,5 +49,5 @@ hyperparameters:
     - 128
   train_on: benchmark
 n_envs: 64
-seed: 1
+seed: 4
 timesteps: 5000000
