@@ -212,11 +212,15 @@ class Engine:
             self.wind_estimator.update(self.sim.WT, restarted)
         self._evaluate()
 
+    def _air(self):
+        """Per row, the wind the observed air data are relative to (`air_data`)."""
+        if self.wind_estimator is not None:
+            return self.wind_estimator.estimate
+        return self.sim.WT if self.air_data == "local" else self.sim.W
+
     def _evaluate(self):
         s = self.sim
-        air = self.wind_estimator.estimate if self.wind_estimator is not None else \
-            s.WT if self.air_data == "local" else s.W
-        self.task.evaluate(s.X, s.B, air, s.P, self.TASK, s.t, self.OBS, self.TERMS, self.METRICS, self.CODE,
+        self.task.evaluate(s.X, s.B, self._air(), s.P, self.TASK, s.t, self.OBS, self.TERMS, self.METRICS, self.CODE,
                            self.SUCCESS)
 
     def step(self, actions, rngs, hold=None):

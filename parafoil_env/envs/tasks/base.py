@@ -1,7 +1,8 @@
 """What every task shares: the common observations, divergence checks, end codes, the Task base.
 
 A task module declares one `Schema` (its columns), a compiled
-`evaluate(X, B, W, P, TASK, T, OBS, TERMS, METRICS, CODE, SUCCESS)` that, row by
+`evaluate(X, B, W, P, TASK, T, OBS, TERMS, METRICS, CODE, SUCCESS)` (W: per row the wind
+the observed air data are relative to, the engine's `air_data`) that, row by
 row, writes the observation, the unweighted reward terms, the metrics, an end
 code and success, and a `Task` subclass with its starts and options.
 """
