@@ -54,4 +54,6 @@ Parafoil9DOF-LandingZone-v0:
   # the target as seen from the predicted touchdown point (agents/features.py) and the glide
   # term x1 (default 0): no failed seed at 8M, 56-63 m on validation (docs/TRAINING.md)
   features: [touchdown]
-  env_kwargs: {frame_skip: 5, reward_weights: {glide: 1.0}}
+  # the air data relative to the sensors' wind estimate, as heading: 53.2 m on validation against 53.6
+  # (the steady wind's, which no sensor gives), each seed's checkpoint chosen on validation (docs/TRAINING.md)
+  env_kwargs: {frame_skip: 5, reward_weights: {glide: 1.0}, air_data: estimated}

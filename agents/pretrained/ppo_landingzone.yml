@@ -6,6 +6,7 @@ hyperparameters:
   clip_range: 0.2
   ent_coef: 0.0
   env_kwargs:
+    air_data: estimated
     domain_randomization:
       drag_scale:
       - 0.95
@@ -50,5 +51,5 @@ hyperparameters:
     - 128
   train_on: benchmark
 n_envs: 64
-seed: 0
+seed: 2
 timesteps: 8000000
