@@ -40,8 +40,10 @@ Parafoil9DOF-HeightLoss-v0:
   n_timesteps: 6000000
   gamma: 0.99
   # the 'outside' term x5 (default 1): better on validation scenarios in every condition but
-  # wind+turbulence (a tie), docs/TRAINING.md
-  env_kwargs: {frame_skip: 5, reward_weights: {outside: 5.0}}
+  # wind+turbulence (a tie); the air data relative to the sensors' wind estimate, as heading and landing:
+  # 88.95 s on validation against 88.08 (the steady wind's, which no sensor gives), within the 1 s fixed
+  # before the runs were scored (docs/TRAINING.md)
+  env_kwargs: {frame_skip: 5, reward_weights: {outside: 5.0}, air_data: estimated}
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
