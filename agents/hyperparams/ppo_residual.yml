@@ -7,7 +7,10 @@ Parafoil9DOF-Heading-v0: &defaults
   policy: MlpPolicy
   train_on: benchmark
   residual_scale: 0.3
-  env_kwargs: {frame_skip: 5}
+  # heading: the air data relative to the sensors' wind estimate (air_data: estimated, as plain PPO; the
+  # default reads the environment's steady wind): 6.94 deg on validation against 7.08, the mean of five
+  # seeds (docs/TRAINING.md)
+  env_kwargs: {frame_skip: 5, air_data: estimated}
   normalize: {norm_obs: true, norm_reward: true}
   n_steps: 128
   batch_size: 2048
@@ -28,3 +31,5 @@ Parafoil9DOF-HeightLoss-v0:
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
   gamma: 0.99
+  # not retrained on the estimated wind's air data: the committed agents observe the steady wind
+  env_kwargs: {frame_skip: 5}
