@@ -27,6 +27,8 @@ Parafoil9DOF-Heading-v0: &defaults
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
   gamma: 0.99
+  # the heading entry's air data (the sensors' wind estimate): 85.58 s on validation against 85.08, within
+  # the 1 % fixed before the runs were scored (docs/TRAINING.md)
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
