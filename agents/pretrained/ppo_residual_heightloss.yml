@@ -6,6 +6,7 @@ hyperparameters:
   clip_range: 0.2
   ent_coef: 0.0
   env_kwargs:
+    air_data: estimated
     domain_randomization:
       drag_scale:
       - 0.95
