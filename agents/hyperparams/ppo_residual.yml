@@ -7,9 +7,9 @@ Parafoil9DOF-Heading-v0: &defaults
   policy: MlpPolicy
   train_on: benchmark
   residual_scale: 0.3
-  # heading: the air data relative to the sensors' wind estimate (air_data: estimated, as plain PPO; the
-  # default reads the environment's steady wind): 6.94 deg on validation against 7.08, the mean of five
-  # seeds (docs/TRAINING.md)
+  # the air data relative to the sensors' wind estimate (air_data: estimated, as plain PPO; the default
+  # reads the environment's steady wind), here and in height loss, which inherits it: 6.94 deg on
+  # validation against 7.08, the mean of five seeds (docs/TRAINING.md)
   env_kwargs: {frame_skip: 5, air_data: estimated}
   normalize: {norm_obs: true, norm_reward: true}
   n_steps: 128
@@ -27,8 +27,8 @@ Parafoil9DOF-Heading-v0: &defaults
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
   gamma: 0.99
-  # the heading entry's air data (the sensors' wind estimate): 85.58 s on validation against 85.08, within
-  # the 1 % fixed before the runs were scored (docs/TRAINING.md)
+  # the inherited air data: 85.58 s on validation against 85.08, within the 1 % fixed before the runs
+  # were scored (docs/TRAINING.md)
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
