@@ -44,7 +44,9 @@ Parafoil9DOF-Heading-v0: &defaults
 
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
-  env_kwargs: {frame_skip: 5}
+  # the air data relative to the sensors' wind estimate (air_data: estimated, as PPO; the default reads the
+  # environment's steady wind): 90.97 s on validation against 92.87, the mean of five seeds (docs/TRAINING.md)
+  env_kwargs: {frame_skip: 5, air_data: estimated}
   learning_rate: 1.0e-3
   target_entropy: auto
   n_timesteps: 600000
