@@ -8,7 +8,7 @@ Parafoil9DOF-Heading-v0: &defaults
   train_on: benchmark
   residual_scale: 0.3
   # the air data relative to the sensors' wind estimate (air_data: estimated, as plain PPO; the default
-  # reads the environment's steady wind), here and in height loss, which inherits it: 6.94 deg on
+  # reads the environment's steady wind), here and in height loss and landing, which inherit it: 6.94 deg on
   # validation against 7.08, the mean of five seeds (docs/TRAINING.md)
   env_kwargs: {frame_skip: 5, air_data: estimated}
   normalize: {norm_obs: true, norm_reward: true}
@@ -33,5 +33,5 @@ Parafoil9DOF-HeightLoss-v0:
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
   gamma: 0.99
-  # not retrained on the estimated wind's air data: the committed agents observe the steady wind
-  env_kwargs: {frame_skip: 5}
+  # the inherited air data: 41.02 m on validation against 40.76, within the 1 % fixed before the runs
+  # were scored (docs/TRAINING.md)

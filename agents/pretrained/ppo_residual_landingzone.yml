@@ -6,6 +6,7 @@ hyperparameters:
   clip_range: 0.2
   ent_coef: 0.0
   env_kwargs:
+    air_data: estimated
     domain_randomization:
       drag_scale:
       - 0.95
@@ -47,5 +48,5 @@ hyperparameters:
   residual_scale: 0.3
   train_on: benchmark
 n_envs: 64
-seed: 2
+seed: 4
 timesteps: 500000
