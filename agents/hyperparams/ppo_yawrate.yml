@@ -3,8 +3,9 @@
 # brake is 15.2 deg/s, docs/BIFURCATION.md, and NDI (best) caps its command at 15), and NDI's inner loop gives the
 # asymmetric brake. Otherwise ppo.yml's entries (`base: ppo`), its rewards and features included: on heading
 # 128 x 128, the rate falling linearly to 0 and the 'precision' term, 8.4 deg against 10.05 (64 x 64, constant
-# rate, no precision term) on validation, seed 0 (docs/TRAINING.md). Its committed heading agents were trained
-# before ppo.yml's heading entry took `air_data: estimated` (they observe the steady wind, their config.yml).
+# rate, no precision term) on validation, seed 0 (docs/TRAINING.md). With ppo.yml's heading entry it observes the
+# air data relative to the sensors' wind estimate (`air_data: estimated`): 9.036 deg on validation against 8.998
+# relative to the environment's steady wind, the mean of five seeds, within the 1 % fixed before scoring.
 Parafoil9DOF-Heading-v0:
   base: ppo
   yaw_rate_max_deg: 15.0
