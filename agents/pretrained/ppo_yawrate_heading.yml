@@ -6,6 +6,7 @@ hyperparameters:
   clip_range: 0.2
   ent_coef: 0.0
   env_kwargs:
+    air_data: estimated
     domain_randomization:
       drag_scale:
       - 0.95
@@ -49,5 +50,5 @@ hyperparameters:
   train_on: benchmark
   yaw_rate_max_deg: 15.0
 n_envs: 64
-seed: 0
+seed: 2
 timesteps: 3000000
