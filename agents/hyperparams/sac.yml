@@ -16,7 +16,9 @@ Parafoil9DOF-Heading-v0: &defaults
   train_on: benchmark
   # heading: PPO heading's 'precision' term x1 and the learning rate falling linearly to 0 (the other tasks
   # keep the constant rate): 8.37-9.55 deg on validation against 8.85-11.55, every seed better; the
-  # benchmark's IQM 8.28 / 8.38 / 9.2 / 8.77 against 9.26 / 9.44 / 10.5 / 10.2 (docs/TRAINING.md)
+  # benchmark's IQM 8.28 / 8.38 / 9.2 / 8.77 against 9.26 / 9.44 / 10.5 / 10.2 (docs/TRAINING.md); the air
+  # data relative to the sensors' wind estimate (air_data: estimated) scored 8.467 deg on validation against
+  # 8.214, the mean of five seeds, so heading keeps the default (docs/TRAINING.md)
   env_kwargs: {frame_skip: 5, reward_weights: {precision: 1.0}}
   normalize: {norm_obs: true, norm_reward: false}
   learning_rate: lin_1.0e-3
