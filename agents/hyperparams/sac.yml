@@ -58,7 +58,9 @@ Parafoil9DOF-HeightLoss-v0:
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
-  env_kwargs: {frame_skip: 5}
+  # the air data relative to the sensors' wind estimate (air_data: estimated): 47.15 m on validation against
+  # 48.6, the mean of five seeds (docs/TRAINING.md)
+  env_kwargs: {frame_skip: 5, air_data: estimated}
   learning_rate: 1.0e-3
   target_entropy: auto
   # at 0.6M every seed still rose, at 1.2M they gained 1-6 per 0.2M; at 2M every seed is flat from about
