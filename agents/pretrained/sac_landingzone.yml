@@ -3,9 +3,11 @@ backend: sbx
 env_id: Parafoil9DOF-LandingZone-v0
 hyperparameters:
   action_rate_penalty: 0
+  actor_smoothness: null
   batch_size: 256
   buffer_size: 1000000
   env_kwargs:
+    air_data: estimated
     domain_randomization:
       drag_scale:
       - 0.95
@@ -43,9 +45,10 @@ hyperparameters:
     net_arch:
     - 128
     - 128
+  target_entropy: auto
   tau: 0.01
   train_freq: 1
   train_on: benchmark
 n_envs: 16
-seed: 3
+seed: 0
 timesteps: 2000000
