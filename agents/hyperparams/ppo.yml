@@ -6,9 +6,10 @@
 # (benchmarks/training_speed.py; the former 16 x 256, 10 epochs of 256: 5.9k). Budgets from the
 # learning curves (docs/TRAINING.md).
 Parafoil9DOF-Heading-v0: &defaults
-  # 128 x 128, the learning rate falling linearly to 0, the 'precision' term x1 (default 0) and 5M steps:
-  # 6.8-7.4 deg against 9.4-10.4 (64 x 64, constant rate, 1.5M) on validation, seed 0, at 3M; 5M better
-  # than 3M on three seeds (docs/TRAINING.md)
+  # 128 x 128, the learning rate falling linearly to 0, the 'precision' term and 5M steps: 6.8-7.4 deg
+  # against 9.4-10.4 (64 x 64, constant rate, 1.5M) on validation, seed 0, at 3M; 5M better than 3M on
+  # three seeds; the precision term x2 (default 0): 6.969 deg on validation against 7.108 with x1, the mean
+  # of five seeds (10 epochs and twice the learning rate were tried and not adopted; docs/TRAINING.md)
   n_timesteps: 5000000
   n_envs: 64
   policy: MlpPolicy
@@ -26,7 +27,7 @@ Parafoil9DOF-Heading-v0: &defaults
   # heading: the air data relative to the sensors' estimate of the steady wind (air_data: estimated, the
   # references' own; the default reads the environment's steady wind): 7.11 deg on validation against 7.19,
   # the mean of five seeds (docs/TRAINING.md)
-  env_kwargs: {frame_skip: 5, reward_weights: {precision: 1.0}, air_data: estimated}
+  env_kwargs: {frame_skip: 5, reward_weights: {precision: 2.0}, air_data: estimated}
   eval_freq: 100000
   n_eval_episodes: 16
 

@@ -12,6 +12,9 @@ Parafoil9DOF-Heading-v0:
   # 3M (ppo.yml: 5M; about 15 min per run here, NDI's inner loop in Python): at 1.5M four of five seeds still
   # gained 5-20 per 0.3M steps; with the design every seed still gained at 3M (docs/TRAINING.md)
   n_timesteps: 3000000
+  # ppo.yml's heading env_kwargs with the precision term x1, as its agents were trained (ppo.yml's x2 is
+  # not tried here)
+  env_kwargs: {frame_skip: 5, reward_weights: {precision: 1.0}, air_data: estimated}
 
 # height loss and landing: ppo.yml's entries, not trained yet (docs/TRAINING.md)
 Parafoil9DOF-HeightLoss-v0:
