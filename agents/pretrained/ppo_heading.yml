@@ -22,7 +22,7 @@ hyperparameters:
       - 10.0
     frame_skip: 5
     reward_weights:
-      precision: 1.0
+      precision: 2.0
     turbulence_w20:
     - 0.0
     - 15.4
@@ -49,5 +49,5 @@ hyperparameters:
     - 128
   train_on: benchmark
 n_envs: 64
-seed: 4
+seed: 2
 timesteps: 5000000
