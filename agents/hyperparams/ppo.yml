@@ -8,8 +8,9 @@
 Parafoil9DOF-Heading-v0: &defaults
   # 128 x 128, the learning rate falling linearly to 0, the 'precision' term and 5M steps: 6.8-7.4 deg
   # against 9.4-10.4 (64 x 64, constant rate, 1.5M) on validation, seed 0, at 3M; 5M better than 3M on
-  # three seeds; the precision term x2 (default 0): 6.969 deg on validation against 7.108 with x1, the mean
-  # of five seeds (10 epochs and twice the learning rate were tried and not adopted; docs/TRAINING.md)
+  # three seeds; the precision term x2 (default 0): 6.969 deg on validation against 7.108 with x1 and 7.385
+  # with x4, the mean of five seeds (10 epochs and twice the learning rate were tried and not adopted;
+  # docs/TRAINING.md)
   n_timesteps: 5000000
   n_envs: 64
   policy: MlpPolicy
