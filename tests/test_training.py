@@ -44,13 +44,9 @@ def test_unknown_algorithm_env_and_bad_file_give_clear_errors(tmp_path):
 def test_an_entry_based_on_another_algorithms_takes_its_settings_under_its_own(tmp_path):
     heading = "Parafoil9DOF-Heading-v0"
     hybrid, plain = load_hyperparams("ppo_yawrate", heading), load_hyperparams("ppo", heading)
-    own = ("yaw_rate_max_deg", "n_timesteps", "env_kwargs")
-    assert {k: v for k, v in hybrid.items() if k not in own} == {k: v for k, v in plain.items() if k not in own}
+    assert {k: v for k, v in hybrid.items() if k not in ("yaw_rate_max_deg", "n_timesteps")} == \
+        {k: v for k, v in plain.items() if k != "n_timesteps"}
     assert hybrid["yaw_rate_max_deg"] == 15.0 and hybrid["n_timesteps"] == 3000000 != plain["n_timesteps"]
-    # the hybrid pins the precision weight its agents were trained with; the rest of env_kwargs is ppo.yml's
-    assert hybrid["env_kwargs"]["reward_weights"] == {"precision": 1.0} != plain["env_kwargs"]["reward_weights"]
-    assert {k: v for k, v in hybrid["env_kwargs"].items() if k != "reward_weights"} == \
-        {k: v for k, v in plain["env_kwargs"].items() if k != "reward_weights"}
     bad = tmp_path / "bad.yml"
     bad.write_text(f"{heading}: {{base: dqn}}\n")
     with pytest.raises(ValueError, match="base must be one of"):

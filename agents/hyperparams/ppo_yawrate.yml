@@ -6,15 +6,14 @@
 # rate, no precision term) on validation, seed 0 (docs/TRAINING.md). With ppo.yml's heading entry it observes the
 # air data relative to the sensors' wind estimate (`air_data: estimated`): 9.036 deg on validation against 8.998
 # relative to the environment's steady wind, the mean of five seeds, within the 1 % fixed before scoring.
+# The precision term x2 (ppo.yml's heading entry): 8.755 deg on validation against 9.036 with x1, the mean of
+# five seeds (docs/TRAINING.md).
 Parafoil9DOF-Heading-v0:
   base: ppo
   yaw_rate_max_deg: 15.0
   # 3M (ppo.yml: 5M; about 15 min per run here, NDI's inner loop in Python): at 1.5M four of five seeds still
   # gained 5-20 per 0.3M steps; with the design every seed still gained at 3M (docs/TRAINING.md)
   n_timesteps: 3000000
-  # ppo.yml's heading env_kwargs with the precision term x1, as its agents were trained (ppo.yml's x2 is
-  # not tried here)
-  env_kwargs: {frame_skip: 5, reward_weights: {precision: 1.0}, air_data: estimated}
 
 # height loss and landing: ppo.yml's entries, not trained yet (docs/TRAINING.md)
 Parafoil9DOF-HeightLoss-v0:
