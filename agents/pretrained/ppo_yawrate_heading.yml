@@ -22,7 +22,7 @@ hyperparameters:
       - 10.0
     frame_skip: 5
     reward_weights:
-      precision: 1.0
+      precision: 2.0
     turbulence_w20:
     - 0.0
     - 15.4
@@ -50,5 +50,5 @@ hyperparameters:
   train_on: benchmark
   yaw_rate_max_deg: 15.0
 n_envs: 64
-seed: 2
+seed: 3
 timesteps: 3000000
