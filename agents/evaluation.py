@@ -93,9 +93,9 @@ CHUNK = 64                # rows per network evaluation (SB3Controller.predict)
 
 class SB3Controller:
     """A trained SB3 (or SBX) model with its observation features (`agents.features.Features`, those
-    of its training run) and normalisation. With the `previous_action` feature it remembers its last
-    actions, per row: `episode_start` (SB3's argument) marks the rows whose episode begins (all, on
-    the first call or a batch of another size)."""
+    of its training run) and normalisation. With the `previous_action` or `previous_observation` feature
+    it remembers its last actions and observations, per row: `episode_start` (SB3's argument) marks the
+    rows whose episode begins (all, on the first call or a batch of another size)."""
 
     def __init__(self, algo, model_path, vecnormalize_path=None, features=None):
         import torch
@@ -107,6 +107,7 @@ class SB3Controller:
         self.model = load_model(algorithms(backend_of(model_path))[algo], model_path, device="cpu")
         self.features = features
         self._previous = None
+        self._previous_obs = None
         self.norm = None
         if vecnormalize_path is not None:
             with open(vecnormalize_path, "rb") as fh:
@@ -118,8 +119,9 @@ class SB3Controller:
         the batch size (the linear algebra's rounding depends on the block it is computed in)."""
         obs = np.atleast_2d(observation)
         if self.features:
-            uses = self.features.uses_previous_action
-            obs = self.features(obs, self._previous_actions(len(obs), episode_start) if uses else None)
+            previous_obs = self._previous_observations(obs, episode_start)
+            self._previous_obs = obs.copy()
+            obs = self.features(obs, self._previous_actions(len(obs), episode_start), previous_obs)
         obs = self.norm.normalize_obs(obs) if self.norm is not None else obs
         obs = np.asarray(obs, dtype=np.float32)
         padded = np.zeros((-(-len(obs) // CHUNK) * CHUNK, obs.shape[1]), dtype=np.float32)
@@ -135,6 +137,14 @@ class SB3Controller:
             return np.zeros((n, *self.model.action_space.shape), dtype=np.float32)
         if episode_start is not None:
             previous = np.where(np.reshape(episode_start, (n, 1)), 0.0, previous).astype(np.float32)
+        return previous
+
+    def _previous_observations(self, obs, episode_start):
+        previous = self._previous_obs
+        if previous is None or previous.shape != obs.shape:
+            return obs
+        if episode_start is not None:
+            previous = np.where(np.reshape(episode_start, (len(obs), 1)), obs, previous)
         return previous
 
 

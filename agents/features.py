@@ -4,9 +4,12 @@ A run's `features` (a hyperparameter-file key, e.g. `features: [touchdown]`) are
 observation, in training (`FeatureVecEnv`, under the normalisation) and in evaluation
 (`agents.evaluation.SB3Controller`), so that a saved agent always sees the inputs it was trained on.
 Each feature is a function of one task's observation rows, read by name from its schema, except
-`previous_action`, any task's: the agent's own action at the previous step (clipped to the action box
-as the environment applies it; zeros before an episode's first action), which makes the action-rate
-penalty (`agents.shaping`) a function of what the agent observes.
+the two that remember, any task's: `previous_action`, the agent's own action at the previous step
+(clipped to the action box as the environment applies it; zeros before an episode's first action), which
+makes the action-rate penalty (`agents.shaping`) a function of what the agent observes; and
+`previous_observation`, the observation of the previous step as it reaches the features (the current one at
+an episode's first step), a two-frame stack that lets the agent see how its observation moves (the turn's
+acceleration, a gust's push) as rl-zoo3's `frame_stack: 2` would, inside the normalisation.
 """
 
 from __future__ import annotations
@@ -38,10 +41,12 @@ def touchdown(obs, schema):
 
 
 PREVIOUS_ACTION = "previous_action"
+PREVIOUS_OBSERVATION = "previous_observation"
 
-# name: (the task whose observation it reads, None: any; function of (obs, schema), None: the previous
-# action; number of entries)
-FEATURES = {"touchdown": ("landing_zone", touchdown, 2), PREVIOUS_ACTION: (None, None, 2)}
+# name: (the task whose observation it reads, None: any; function of (obs, schema), None: remembered;
+# number of entries, None: as many as the observation's)
+FEATURES = {"touchdown": ("landing_zone", touchdown, 2), PREVIOUS_ACTION: (None, None, 2),
+            PREVIOUS_OBSERVATION: (None, None, None)}
 
 
 class Features:
@@ -70,31 +75,48 @@ class Features:
     def uses_previous_action(self):
         return PREVIOUS_ACTION in self.names
 
-    def __call__(self, obs, previous_action=None):
-        """`previous_action` (a batch of actions) is required when the features include it."""
+    @property
+    def uses_previous_observation(self):
+        return PREVIOUS_OBSERVATION in self.names
+
+    def __call__(self, obs, previous_action=None, previous_observation=None):
+        """`previous_action` (a batch of actions) and `previous_observation` (a batch shaped as `obs`) are
+        required when the features include them."""
         obs = np.atleast_2d(obs)
-        if self.uses_previous_action and previous_action is None:
-            raise ValueError("the 'previous_action' feature needs the agent's previous actions")
+        remembered = {PREVIOUS_ACTION: previous_action, PREVIOUS_OBSERVATION: previous_observation}
+        for name, value in remembered.items():
+            if name in self.names and value is None:
+                raise ValueError(f"the {name!r} feature needs the agent's {name.replace('_', ' ')}s")
+        if self.uses_previous_observation and np.shape(previous_observation) != obs.shape:
+            raise ValueError(f"previous observations shaped {np.shape(previous_observation)}, not {obs.shape}")
         extra = [np.clip(np.atleast_2d(previous_action), -1.0, 1.0) if name == PREVIOUS_ACTION
+                 else np.asarray(previous_observation) if name == PREVIOUS_OBSERVATION
                  else FEATURES[name][1](obs, self.schema) for name in self.names]
         return np.concatenate([obs, *extra], axis=1).astype(np.float32)
 
     def space(self, space):
-        """`space` (a Box) with the features' entries appended, each within +/- OBS_BOUND."""
-        return appended_box(space, np.full(sum(FEATURES[name][2] for name in self.names), OBS_BOUND))
+        """`space` (a Box) with the features' entries appended, each within +/- OBS_BOUND (the previous
+        observation within the observation's own bounds)."""
+        own = np.maximum(np.abs(space.low), np.abs(space.high))
+        bound = [own if FEATURES[name][2] is None else np.full(FEATURES[name][2], OBS_BOUND) for name in self.names]
+        return appended_box(space, np.concatenate([np.zeros(0), *bound]))
 
 
 class FeatureVecEnv(AppendingVecEnvWrapper):
     """`FeatureVecEnv(venv, Features(env_id, names))`: the vector env with the features appended to
-    its observations (terminal observations included: their previous action is the episode's last)."""
+    its observations (terminal observations included: their previous action and observation are the
+    episode's last)."""
 
     def __init__(self, venv, features):
         super().__init__(venv, observation_space=features.space(venv.observation_space))
         self.features = features
         self._previous = np.zeros((venv.num_envs, *venv.action_space.shape), dtype=np.float32)
+        self._previous_obs = np.zeros((venv.num_envs, *venv.observation_space.shape), dtype=np.float32)
+        self._starting = np.ones(venv.num_envs, dtype=bool)      # rows whose next observation begins an episode
 
     def reset(self):
         self._previous[:] = 0.0
+        self._starting[:] = True
         return super().reset()
 
     def step_async(self, actions):
@@ -102,9 +124,14 @@ class FeatureVecEnv(AppendingVecEnvWrapper):
         self.venv.step_async(actions)
 
     def append(self, obs):
-        return self.features(obs, self._previous)
+        self._previous_obs[self._starting] = obs[self._starting]
+        self._starting[:] = False
+        appended = self.features(obs, self._previous, self._previous_obs)
+        self._previous_obs[:] = obs
+        return appended
 
     def append_terminal(self, obs, row):
-        terminal = self.features(obs[None], self._previous[row:row + 1])[0]
+        terminal = self.features(obs[None], self._previous[row:row + 1], self._previous_obs[row:row + 1])[0]
         self._previous[row] = 0.0                 # the row's next episode has begun
+        self._starting[row] = True
         return terminal
