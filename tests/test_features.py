@@ -67,7 +67,8 @@ def test_a_residual_run_with_features_checkpoints_and_resumes_exactly(tmp_path):
     from stable_baselines3 import PPO
 
     short = {"n_envs": 2, "progress_bar": False,
-             "overrides": {"features": ["touchdown"], "action_rate_penalty": 0.1, "n_steps": 64, "batch_size": 64}}
+             "overrides": {"features": ["touchdown", "previous_observation"], "action_rate_penalty": 0.1,
+                           "n_steps": 64, "batch_size": 64}}
     full = train("ppo_residual", LANDING, timesteps=512, seed=2, output=tmp_path / "full", checkpoint_freq=256, **short)
     part = train("ppo_residual", LANDING, timesteps=512, seed=2, output=tmp_path / "part", checkpoint_freq=256, **short)
     resumed = train("ppo_residual", LANDING, timesteps=512, seed=2, output=tmp_path / "part", checkpoint_freq=10**6,
@@ -77,7 +78,8 @@ def test_a_residual_run_with_features_checkpoints_and_resumes_exactly(tmp_path):
     c = PPO.load(part / "checkpoints" / "rl_model_256_steps.zip").policy.state_dict()
     assert all(torch.equal(a[k], b[k]) for k in a)
     assert not all(torch.equal(a[k], c[k]) for k in a)          # it trained after the checkpoint
-    assert PPO.load(full / "final_model.zip").observation_space.shape == (22,)     # 18 + reference 2 + features 2
+    # 18 + reference 2 + touchdown 2 + the previous observation (18 + reference 2)
+    assert PPO.load(full / "final_model.zip").observation_space.shape == (42,)
 
 
 HEADING = "Parafoil9DOF-Heading-v0"
@@ -123,3 +125,44 @@ def test_an_agent_with_the_previous_action_is_evaluated_with_its_own_actions(tmp
     rows = evaluate(HEADING, controller_for("sac", HEADING, run / "final_model.zip", run / "vecnormalize.pkl"),
                     "nominal", 2, 0)
     assert len(rows) == 2 and all(np.isfinite(r["heading_rms_deg"]) for r in rows)
+
+
+def test_the_previous_observation_feature_is_the_step_befores_and_an_episodes_first_at_its_start():
+    from agents.training import make_venv
+
+    venv = make_venv(HEADING, 2, {"frame_skip": 5, "max_episode_steps": 3}, seed=0, features=["previous_observation"])
+    n = gym.make(HEADING).observation_space.shape[0]
+    assert venv.observation_space.shape == (2 * n,)
+    obs = venv.reset()
+    np.testing.assert_array_equal(obs[:, n:], obs[:, :n])          # nothing before the first observation
+    for k in range(3):
+        before = obs[:, :n]
+        venv.step_async(np.array([[0.5, -0.5], [0.0, 1.0]]))
+        obs, _, dones, infos = venv.step_wait()
+        if k < 2:
+            assert not dones.any() and not np.array_equal(obs[:, :n], before)
+            np.testing.assert_array_equal(obs[:, n:], before)
+    assert dones.all()                                   # truncated after 3 steps: the episode's last two, then
+    for i in range(2):                                   # the new episode's first observation twice
+        np.testing.assert_array_equal(infos[i]["terminal_observation"][n:], before[i])
+    np.testing.assert_array_equal(obs[:, n:], obs[:, :n])
+
+
+def test_an_agent_with_the_previous_observation_sees_what_its_training_env_showed(tmp_path):
+    run = train("ppo", HEADING, timesteps=128, n_envs=2, output=tmp_path / "ppo", progress_bar=False,
+                overrides={"features": ["previous_observation"], "n_steps": 64, "batch_size": 64})
+    agent = controller_for("ppo", HEADING, run / "final_model.zip", run / "vecnormalize.pkl")(None)
+    seen = []
+    predict = agent.model.predict
+    agent.model.predict = lambda block, deterministic: (seen.append(block.copy()), predict(block, deterministic))[1]
+    from agents.training import make_venv
+
+    venv = make_venv(HEADING, 3, {"frame_skip": 5, "max_episode_steps": 4}, seed=5, features=["previous_observation"])
+    n = venv.observation_space.shape[0] // 2
+    shown, start = venv.reset(), np.ones(3, dtype=bool)
+    for _ in range(6):                                  # across an episode's end (after 4 steps)
+        action, _ = agent.predict(shown[:, :n], episode_start=start)
+        np.testing.assert_array_equal(seen[-1][:3], agent.norm.normalize_obs(shown).astype(np.float32))
+        venv.step_async(action)
+        shown, _, start, _ = venv.step_wait()
+    assert seen[4][:3].tolist() != seen[5][:3].tolist()
