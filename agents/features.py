@@ -71,14 +71,6 @@ class Features:
     def __bool__(self):
         return bool(self.names)
 
-    @property
-    def uses_previous_action(self):
-        return PREVIOUS_ACTION in self.names
-
-    @property
-    def uses_previous_observation(self):
-        return PREVIOUS_OBSERVATION in self.names
-
     def __call__(self, obs, previous_action=None, previous_observation=None):
         """`previous_action` (a batch of actions) and `previous_observation` (a batch shaped as `obs`) are
         required when the features include them."""
@@ -87,7 +79,7 @@ class Features:
         for name, value in remembered.items():
             if name in self.names and value is None:
                 raise ValueError(f"the {name!r} feature needs the agent's {name.replace('_', ' ')}s")
-        if self.uses_previous_observation and np.shape(previous_observation) != obs.shape:
+        if PREVIOUS_OBSERVATION in self.names and np.shape(previous_observation) != obs.shape:
             raise ValueError(f"previous observations shaped {np.shape(previous_observation)}, not {obs.shape}")
         extra = [np.clip(np.atleast_2d(previous_action), -1.0, 1.0) if name == PREVIOUS_ACTION
                  else np.asarray(previous_observation) if name == PREVIOUS_OBSERVATION
