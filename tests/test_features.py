@@ -166,3 +166,13 @@ def test_an_agent_with_the_previous_observation_sees_what_its_training_env_showe
         venv.step_async(action)
         shown, _, start, _ = venv.step_wait()
     assert seen[4][:3].tolist() != seen[5][:3].tolist()
+
+
+def test_a_remembering_feature_without_its_memory_is_refused():
+    obs = np.zeros((3, gym.make(HEADING).observation_space.shape[0]), dtype=np.float32)
+    with pytest.raises(ValueError, match="needs the agent's previous observations"):
+        Features(HEADING, ["previous_observation"])(obs)
+    with pytest.raises(ValueError, match="needs the agent's previous actions"):
+        Features(HEADING, ["previous_action"])(obs)
+    with pytest.raises(ValueError, match=r"shaped \(2, 15\), not \(3, 15\)"):
+        Features(HEADING, ["previous_observation"])(obs, previous_observation=obs[:2])
