@@ -119,9 +119,11 @@ class SB3Controller:
         the batch size (the linear algebra's rounding depends on the block it is computed in)."""
         obs = np.atleast_2d(observation)
         if self.features:
-            previous_obs = self._previous_observations(obs, episode_start)
+            no_action = np.zeros((len(obs), *self.model.action_space.shape), dtype=np.float32)
+            previous_action = _remembered(self._previous, no_action, episode_start)
+            previous_obs = _remembered(self._previous_obs, obs, episode_start)
             self._previous_obs = obs.copy()
-            obs = self.features(obs, self._previous_actions(len(obs), episode_start), previous_obs)
+            obs = self.features(obs, previous_action, previous_obs)
         obs = self.norm.normalize_obs(obs) if self.norm is not None else obs
         obs = np.asarray(obs, dtype=np.float32)
         padded = np.zeros((-(-len(obs) // CHUNK) * CHUNK, obs.shape[1]), dtype=np.float32)
@@ -131,21 +133,15 @@ class SB3Controller:
         self._previous = actions[:len(obs)].copy()
         return (actions[0] if np.ndim(observation) == 1 else actions[:len(obs)]), state
 
-    def _previous_actions(self, n, episode_start):
-        previous = self._previous
-        if previous is None or len(previous) != n:
-            return np.zeros((n, *self.model.action_space.shape), dtype=np.float32)
-        if episode_start is not None:
-            previous = np.where(np.reshape(episode_start, (n, 1)), 0.0, previous).astype(np.float32)
-        return previous
 
-    def _previous_observations(self, obs, episode_start):
-        previous = self._previous_obs
-        if previous is None or previous.shape != obs.shape:
-            return obs
-        if episode_start is not None:
-            previous = np.where(np.reshape(episode_start, (len(obs), 1)), obs, previous)
+def _remembered(previous, fresh, episode_start):
+    """A controller's memory of the last step per row (`previous`), with `fresh` in the rows whose episode
+    begins (`episode_start`) and in every row when nothing of this batch's size is remembered."""
+    if previous is None or previous.shape != fresh.shape:
+        return fresh
+    if episode_start is None:
         return previous
+    return np.where(np.reshape(episode_start, (len(fresh), 1)), fresh, previous)
 
 
 class RandomController:
