@@ -47,6 +47,7 @@ from parafoil_env.envs import ENV_IDS, task_for
 
 BASE_SEED = 100_000           # test scenario seeds, disjoint from training and EvalCallback seeds
 VALIDATION_SEED = 300_000     # validation scenarios: choosing the pretrained seed, ablations (never the test set)
+VALIDATION_EPISODES = 50      # how many of them choose each run's checkpoint and the pretrained seed
 # the score each task is ranked by (lower is better) and the columns of its table
 PRIMARY = {"heading": "heading_excess_deg", "height_loss": "time_s", "landing_zone": "miss_m"}
 COLUMNS = {
@@ -129,7 +130,7 @@ def algo_of(label):
 CHECKPOINTS = {"best": ("best_model.zip", "best_vecnormalize.pkl"), "final": ("final_model.zip", "vecnormalize.pkl")}
 
 
-def find_models(runs, algo, env_id, seeds, pretrained, checkpoint="validation", n_validation=50):
+def find_models(runs, algo, env_id, seeds, pretrained, checkpoint="validation", n_validation=VALIDATION_EPISODES):
     """[(label, model zip, vecnormalize pkl)] of the trained agents to evaluate: per run the
     `checkpoint` ("best": EvalCallback's best, "final", or "validation": of the two, the one with
     the better `validation_score` on `n_validation` scenarios); a run without the one asked for uses
@@ -239,14 +240,15 @@ def evaluate_block(env_id, condition, models, n_episodes, base_seed, frame_skip)
 
 
 def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_skip=FRAME_SKIP, base_seed=BASE_SEED,
-              baselines_only=False, algos=ALGOS, checkpoint="validation", workers=1):
+              baselines_only=False, algos=ALGOS, checkpoint="validation", workers=1, n_validation=VALIDATION_EPISODES):
     """Per-episode rows of every controller (the analytic ones and the `algos`, each run's `checkpoint`
-    as `find_models` picks it) on the same scenarios (seeds base_seed, base_seed + 1, ...); the
-    (task, condition) entries evaluated in `workers` processes, the same rows as in one."""
+    as `find_models` picks it on `n_validation` validation scenarios, whatever the number of test
+    scenarios) on the same scenarios (seeds base_seed, base_seed + 1, ...); the (task, condition)
+    entries evaluated in `workers` processes, the same rows as in one."""
     blocks = []
     for env_id in env_ids:
         models = {} if baselines_only else {
-            algo: find_models(runs, algo, env_id, seeds, pretrained, checkpoint, n_episodes) for algo in algos}
+            algo: find_models(runs, algo, env_id, seeds, pretrained, checkpoint, n_validation) for algo in algos}
         blocks += [(env_id, condition, models, n_episodes, base_seed, frame_skip) for condition in conditions]
     entries = in_processes(evaluate_block, blocks, workers)
     return {f"{block[0]}|{block[1]}": entry for block, entry in zip(blocks, entries, strict=True)}
@@ -361,7 +363,7 @@ def merge(stored, results, algos):
 
 
 def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_SKIP, base_seed=BASE_SEED,
-                      baselines_only=False, checkpoint="validation", n_validation=50):
+                      baselines_only=False, checkpoint="validation", n_validation=VALIDATION_EPISODES):
     """Ground tracks (and heading for the heading task) of every controller on scenario 0."""
     import matplotlib.pyplot as plt
 
@@ -402,7 +404,7 @@ def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_S
     plt.close(fig)
 
 
-def export_pretrained(env_ids, runs, seeds, n_episodes, algos=ALGOS, checkpoint="validation"):
+def export_pretrained(env_ids, runs, seeds, n_validation, algos=ALGOS, checkpoint="validation"):
     """Copy the training seed with the best `validation_score` per task and algorithm to
     agents/pretrained/, with its config (<name>.yml) and why (<name>.txt)."""
     import shutil
@@ -411,10 +413,10 @@ def export_pretrained(env_ids, runs, seeds, n_episodes, algos=ALGOS, checkpoint=
     dest.mkdir(exist_ok=True)
     for env_id in env_ids:
         for algo in algos:
-            models = find_models(runs, algo, env_id, seeds, False, checkpoint, n_episodes)
+            models = find_models(runs, algo, env_id, seeds, False, checkpoint, n_validation)
             if not models:
                 continue
-            scores = {label: validation_score(env_id, algo, model, norm, n_episodes) for label, model, norm in models}
+            scores = {label: validation_score(env_id, algo, model, norm, n_validation) for label, model, norm in models}
             best = min(models, key=lambda m: scores[m[0]])
             base = pretrained_path(algo, env_id)
             shutil.copy(best[1], base.with_suffix(".zip"))
@@ -423,12 +425,15 @@ def export_pretrained(env_ids, runs, seeds, n_episodes, algos=ALGOS, checkpoint=
             listing = ", ".join(f"{label} {value:.4g}" for label, value in scores.items())
             base.with_suffix(".txt").write_text(
                 f"from {best[1]} ({best[0]}): the best mean {PRIMARY[task_for(env_id).name]} over the conditions "
-                f"on {n_episodes} validation scenarios (seeds {VALIDATION_SEED}...): {listing}\n")
+                f"on {n_validation} validation scenarios (seeds {VALIDATION_SEED}...): {listing}\n")
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--episodes", type=int, default=50)
+    parser.add_argument("--episodes", type=int, default=50, help="test scenarios per task and condition")
+    parser.add_argument("--validation-episodes", type=int, default=VALIDATION_EPISODES,
+                        help="validation scenarios that choose each run's checkpoint and the pretrained seed "
+                             f"(default {VALIDATION_EPISODES}, whatever --episodes is)")
     parser.add_argument("--runs", default="runs/final", help="training run directories (the sweep's --out)")
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4], help="training seeds")
     parser.add_argument("--out", type=Path, default=Path("docs"))
@@ -454,6 +459,8 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.workers < 1:
         parser.error("--workers must be positive")
+    if args.episodes < 1 or args.validation_episodes < 1:
+        parser.error("--episodes and --validation-episodes must be positive")
     import matplotlib
 
     matplotlib.use("Agg")
@@ -465,13 +472,14 @@ def main(argv=None):
         args.runs = tempfile.mkdtemp(prefix="parafoil-quick-")
         args.seeds = [0]
         args.episodes = min(args.episodes, 4)
+        args.validation_episodes = min(args.validation_episodes, 4)
         for env_id in args.env:
             for algo, steps in (("ppo", 4096), ("sac", 600), ("ppo_residual", 4096), ("ppo_yawrate", 4096)):
                 train(algo, env_id, steps, 0, None, None, f"{args.runs}/{run_name(algo, env_id, 0)}",
                       progress_bar=False, checkpoint_freq=10**9)
     results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained,
                         base_seed=args.base_seed, baselines_only=args.baselines_only, algos=args.algos,
-                        checkpoint=args.checkpoint, workers=args.workers)
+                        checkpoint=args.checkpoint, workers=args.workers, n_validation=args.validation_episodes)
     note = ""
     if args.update and (args.out / "benchmark.json").exists():
         evaluated = [] if args.baselines_only else args.algos
@@ -480,9 +488,10 @@ def main(argv=None):
     (args.out / "benchmark.json").write_text(json.dumps(results, indent=1, default=float))
     table = markdown(results, args.episodes, args.base_seed)
     times = ""
-    if not (args.pretrained or args.baselines_only):
-        runs = [run for env_id in args.env for algo in args.algos for seed in args.seeds
-                if (run := Path(args.runs) / run_name(algo, env_id, seed)).joinpath("progress.csv").exists()]
+    runs = [] if args.pretrained or args.baselines_only else [
+        run for env_id in args.env for algo in args.algos for seed in args.seeds
+        if (run := Path(args.runs) / run_name(algo, env_id, seed)).joinpath("progress.csv").exists()]
+    if runs:                     # none: the analytic rows only, and no learning curves to draw
         record = run_record.add(runs, args.out / "training_runs.json")
         prefix = f"{Path(args.runs)}/"
         times = "\n## Training runs\n\n" + run_record.training_times(record, prefix)
@@ -494,9 +503,9 @@ def main(argv=None):
     if not args.update:          # the figure shows every task and algorithm; an update evaluates some
         trajectory_figure(args.env, args.runs, args.seeds, args.pretrained, args.out / "benchmark_trajectories.png",
                           base_seed=args.base_seed, baselines_only=args.baselines_only, checkpoint=args.checkpoint,
-                          n_validation=args.episodes)
+                          n_validation=args.validation_episodes)
     if args.export_pretrained and not args.quick:
-        export_pretrained(args.env, args.runs, args.seeds, args.episodes, args.algos, args.checkpoint)
+        export_pretrained(args.env, args.runs, args.seeds, args.validation_episodes, args.algos, args.checkpoint)
     print(table)
     if not args.baselines_only:
         print(headline(results))

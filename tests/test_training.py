@@ -238,6 +238,28 @@ def test_each_runs_checkpoint_is_chosen_on_the_validation_scenarios(tmp_path, mo
     assert chosen("best") == ["final_model.zip"]                                   # the one the run has
 
 
+def test_the_number_of_test_scenarios_does_not_change_how_checkpoints_are_chosen(tmp_path, monkeypatch):
+    """More test scenarios (`--episodes`) tighten the intervals on the same agents: the table, the figure and
+    the pretrained export choose on VALIDATION_EPISODES validation scenarios unless told otherwise."""
+    asked = []
+
+    def recording(runs, algo, env_id, seeds, pretrained, checkpoint="validation", n_validation=None):
+        asked.append(n_validation)
+        return []
+
+    monkeypatch.setattr(benchmark, "find_models", recording)
+    monkeypatch.setattr(benchmark, "trajectory_figure", lambda *a, n_validation=None, **k: asked.append(n_validation))
+    common = ["--env", "Parafoil9DOF-Heading-v0", "--conditions", "nominal", "--algos", "ppo", "--workers", "1",
+              "--runs", str(tmp_path), "--seeds", "0", "--out", str(tmp_path / "out"), "--export-pretrained"]
+    benchmark.main(common + ["--episodes", "1"])
+    assert asked == [benchmark.VALIDATION_EPISODES] * 3
+    asked.clear()
+    benchmark.main(common + ["--episodes", "1", "--validation-episodes", "7"])
+    assert asked == [7] * 3
+    with pytest.raises(SystemExit):
+        benchmark.main(common + ["--validation-episodes", "0"])
+
+
 def test_an_update_replaces_only_the_evaluated_algorithms_rows():
     def entry(rows):
         return {"controllers": rows, "rl": {a: {"iqm": v} for a, v in (("ppo", 1.0), ("sac", 2.0))
