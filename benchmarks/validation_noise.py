@@ -56,6 +56,8 @@ def main():
                 cells = [mean_and_error(scores[name][:, :m]) for m in (k, n)]
                 print(f"| {run} | {name} | " + " | ".join(f"{m:.3f} +- {e:.3f}" for m, e in cells) + " |",
                       flush=True)
+        if not scores:
+            raise SystemExit(f"{run}: neither a best nor a final model")
         chosen.append(min(scores.values(), key=lambda s: s[:, :k].mean()))
         if len(scores) == 2:
             differences.append((run, scores["best"] - scores["final"]))
