@@ -153,6 +153,14 @@ def find_models(runs, algo, env_id, seeds, pretrained, checkpoint="validation", 
     return found
 
 
+def validation_scores(env_id, make_controller, n_episodes, frame_skip=FRAME_SKIP):
+    """Per-episode primary scores on the first `n_episodes` validation scenarios (seeds VALIDATION_SEED...),
+    one row per condition (CONDITIONS' order)."""
+    task = task_for(env_id).name
+    return np.array([score(evaluate(env_id, make_controller, condition, n_episodes, VALIDATION_SEED, frame_skip),
+                           PRIMARY[task], task) for condition in CONDITIONS])
+
+
 def validation_score(env_id, algo, model, norm, n_episodes, frame_skip=FRAME_SKIP):
     """Mean primary score over every condition on the validation scenarios (seeds VALIDATION_SEED...,
     disjoint from the test scenarios), cached in the run's validation.json under the checkpoint's
@@ -165,10 +173,8 @@ def validation_score(env_id, algo, model, norm, n_episodes, frame_skip=FRAME_SKI
            "episodes": n_episodes, "validation_seed": VALIDATION_SEED, "frame_skip": frame_skip}
     cached = cache.get(Path(model).name, {})
     if {k: cached.get(k) for k in key} != key:
-        task = task_for(env_id).name
         make = controller_for(algo, env_id, model, norm)
-        value = float(np.mean([score(evaluate(env_id, make, condition, n_episodes, VALIDATION_SEED, frame_skip),
-                                     PRIMARY[task], task) for condition in CONDITIONS]))
+        value = float(validation_scores(env_id, make, n_episodes, frame_skip).mean())
         cache[Path(model).name] = cached = {**key, "score": value}
         cache_path.write_text(json.dumps(cache, indent=1))
     return cached["score"]

@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from agents.benchmark import PRIMARY, VALIDATION_SEED, controller_for, score
-from agents.evaluation import CONDITIONS, evaluate
+from agents.benchmark import PRIMARY, VALIDATION_SEED, controller_for, validation_scores
+from agents.evaluation import CONDITIONS
 from agents.training import CHECKPOINT, checkpoint_paths
 from parafoil_env.envs import task_for
 
@@ -61,8 +61,7 @@ def main():
             raise SystemExit(f"{run}: no checkpoints from step {args.from_steps} and no final model")
         for steps, model, norm in found:
             make = controller_for(algo, args.env, model, norm)
-            cells = [float(np.mean(score(evaluate(args.env, make, c, args.episodes, VALIDATION_SEED), PRIMARY[task],
-                                         task))) for c in CONDITIONS]
+            cells = [float(row.mean()) for row in validation_scores(args.env, make, args.episodes)]
             curves.setdefault(str(run), []).append([steps, *cells])
             print(f"| {run} | {steps} | " + " | ".join(f"{v:.3g}" for v in cells) + f" | {np.mean(cells):.4g} |",
                   flush=True)

@@ -18,8 +18,14 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from agents.benchmark import CHECKPOINTS, PRIMARY, VALIDATION_EPISODES, VALIDATION_SEED, controller_for, score
-from agents.evaluation import CONDITIONS, evaluate
+from agents.benchmark import (
+    CHECKPOINTS,
+    PRIMARY,
+    VALIDATION_EPISODES,
+    VALIDATION_SEED,
+    controller_for,
+    validation_scores,
+)
 from parafoil_env.envs import task_for
 
 
@@ -51,8 +57,7 @@ def main():
         for name, (model, norm) in CHECKPOINTS.items():
             if (run / model).exists():
                 make = controller_for(algo, args.env, run / model, run / norm)
-                scores[name] = np.array([score(evaluate(args.env, make, c, n, VALIDATION_SEED), PRIMARY[task], task)
-                                         for c in CONDITIONS])
+                scores[name] = validation_scores(args.env, make, n)
                 cells = [mean_and_error(scores[name][:, :m]) for m in (k, n)]
                 print(f"| {run} | {name} | " + " | ".join(f"{m:.3f} +- {e:.3f}" for m, e in cells) + " |",
                       flush=True)
