@@ -7,6 +7,6 @@ from parafoil_env.trim import Trim, find_trim
 
 __all__ = ["ParafoilModel", "ParafoilParams", "STATE_NAMES", "STATE_INDEX", "Schedule",
            "Trajectory", "simulate", "Trim", "find_trim"]
-__version__ = "0.1.0"
+__version__ = "0.2.0.dev0"   # PEP 440: 0.2.0 in development (docs/CHANGELOG.md); pyproject reads it
 
 from parafoil_env import envs as _envs  # noqa: E402,F401  (registers the Gymnasium ids)

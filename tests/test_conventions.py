@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from gymnasium.vector import AutoresetMode
 
-import parafoil_env  # noqa: F401  (registers the ids)
+import parafoil_env  # registers the ids
 from parafoil_env.envs import ENV_IDS
 from parafoil_env.envs.sb3 import ParafoilSB3VecEnv
 
@@ -215,3 +215,12 @@ def test_torchrl_gym_env_and_wrapped_native_vector_env(env_id):
         check_env_specs(wrapped)
         rollout = wrapped.rollout(40, break_when_any_done=False)
         assert rollout["next", "done"].sum() >= 4
+
+
+def test_the_installed_distribution_carries_the_package_version():
+    """pyproject reads the version from `parafoil_env.__version__`: one place, what pip and the changelog show."""
+    import re
+    from importlib.metadata import version
+
+    assert version("parafoil-env") == parafoil_env.__version__
+    assert re.fullmatch(r"\d+\.\d+\.\d+(\.dev\d+)?", parafoil_env.__version__)
