@@ -141,16 +141,21 @@ def find_models(runs, algo, env_id, seeds, pretrained, checkpoint="validation", 
             if base.with_suffix(".zip").exists() else []
     found = []
     for seed in seeds:
-        run = Path(runs) / run_name(algo, env_id, seed)
-        saved = [(run / model, run / norm) for model, norm in CHECKPOINTS.values()
-                 if (run / model).exists() and (run / norm).exists()]
-        if checkpoint in CHECKPOINTS:
-            saved = [m for m in saved if m[0].name == CHECKPOINTS[checkpoint][0]] or saved
-        if saved:
-            model, norm = min(saved, key=lambda m: validation_score(env_id, algo, *m, n_validation)) \
-                if len(saved) > 1 else saved[0]
-            found.append((f"{algo}-seed{seed}", model, norm))
+        chosen = chosen_checkpoint(Path(runs) / run_name(algo, env_id, seed), algo, env_id, checkpoint, n_validation)
+        if chosen:
+            found.append((f"{algo}-seed{seed}", *chosen))
     return found
+
+
+def chosen_checkpoint(run, algo, env_id, checkpoint="validation", n_validation=VALIDATION_EPISODES):
+    """(model zip, vecnormalize pkl) of one run directory by `find_models`' rule, None if it has neither."""
+    saved = [(run / model, run / norm) for model, norm in CHECKPOINTS.values()
+             if (run / model).exists() and (run / norm).exists()]
+    if checkpoint in CHECKPOINTS:
+        saved = [m for m in saved if m[0].name == CHECKPOINTS[checkpoint][0]] or saved
+    if not saved:
+        return None
+    return min(saved, key=lambda m: validation_score(env_id, algo, *m, n_validation)) if len(saved) > 1 else saved[0]
 
 
 def validation_scores(env_id, make_controller, n_episodes, frame_skip=FRAME_SKIP):

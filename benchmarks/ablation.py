@@ -2,9 +2,11 @@
 
     python benchmarks/ablation.py --env Parafoil9DOF-Heading-v0 --runs runs/a runs/b [--episodes 50]
     python benchmarks/ablation.py ... --metric brake_travel unsettled_steps   # and these columns' means
+    python benchmarks/ablation.py ... --checkpoint validation   # each run's checkpoint as the benchmark chooses it
 
-Each run directory's final model (with its normalisation, and its `config.yml` for the algorithm)
-is scored with the benchmark's primary score (lower is better) in every condition, on the
+Each run directory's final model (`--checkpoint`: or the EvalCallback's best, or of the two the one the
+benchmark chooses on the first 50 validation scenarios; with its normalisation, and its `config.yml` for
+the algorithm) is scored with the benchmark's primary score (lower is better) in every condition, on the
 validation scenarios (`agents.benchmark.VALIDATION_SEED`, disjoint from the test scenarios), next to
 the task's analytic reference. Prints one markdown row per run: mean score per condition, then the
 mean of each `--metric` column of the evaluation's rows (`agents.evaluation`) per condition.
@@ -16,7 +18,15 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from agents.benchmark import PRIMARY, VALIDATION_SEED, controller_for, reference_name, score
+from agents.benchmark import (
+    CHECKPOINTS,
+    PRIMARY,
+    VALIDATION_SEED,
+    chosen_checkpoint,
+    controller_for,
+    reference_name,
+    score,
+)
 from agents.evaluation import CONDITIONS, REFERENCES, evaluate
 from parafoil_env.envs import task_for
 
@@ -28,12 +38,16 @@ def main():
     parser.add_argument("--episodes", type=int, default=50)
     parser.add_argument("--metric", nargs="+", default=[], help="columns of the evaluation rows, after the score")
     parser.add_argument("--conditions", nargs="+", default=list(CONDITIONS), choices=list(CONDITIONS))
+    parser.add_argument("--checkpoint", default="final", choices=[*CHECKPOINTS, "validation"])
     args = parser.parse_args()
     task = task_for(args.env).name
     rows = {reference_name(args.env): REFERENCES[task][1]}
     for run in args.runs:
         algo = yaml.safe_load((run / "config.yml").read_text())["algo"]
-        rows[str(run)] = controller_for(algo, args.env, run / "final_model.zip", run / "vecnormalize.pkl")
+        chosen = chosen_checkpoint(run, algo, args.env, args.checkpoint)
+        if chosen is None:
+            parser.error(f"{run} holds no model with its normalisation ({', '.join(dict(CHECKPOINTS.values()))})")
+        rows[f"{run} ({chosen[0].name})"] = controller_for(algo, args.env, *chosen)
     columns = [PRIMARY[task], *args.metric]
     header = " | ".join(f"{c} {m}" if args.metric else c for m in columns for c in args.conditions)
     print(f"{', '.join(columns)}: mean over {args.episodes} validation scenarios (seeds {VALIDATION_SEED}...)\n")
