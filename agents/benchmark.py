@@ -148,7 +148,8 @@ def find_models(runs, algo, env_id, seeds, pretrained, checkpoint="validation", 
 
 
 def chosen_checkpoint(run, algo, env_id, checkpoint="validation", n_validation=VALIDATION_EPISODES):
-    """(model zip, vecnormalize pkl) of one run directory by `find_models`' rule, None if it has neither."""
+    """(model zip, vecnormalize pkl) of one run directory by `find_models`' rule, None if it holds
+    no model with its normalisation."""
     saved = [(run / model, run / norm) for model, norm in CHECKPOINTS.values()
              if (run / model).exists() and (run / norm).exists()]
     if checkpoint in CHECKPOINTS:
