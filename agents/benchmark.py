@@ -147,16 +147,21 @@ def find_models(runs, algo, env_id, seeds, pretrained, checkpoint="validation", 
     return found
 
 
+def saved_checkpoints(run):
+    """{name: (model zip, vecnormalize pkl)} of the `CHECKPOINTS` a run directory holds with both files."""
+    return {name: (run / model, run / norm) for name, (model, norm) in CHECKPOINTS.items()
+            if (run / model).exists() and (run / norm).exists()}
+
+
 def chosen_checkpoint(run, algo, env_id, checkpoint="validation", n_validation=VALIDATION_EPISODES):
     """(model zip, vecnormalize pkl) of one run directory by `find_models`' rule, None if it holds
     no model with its normalisation."""
-    saved = [(run / model, run / norm) for model, norm in CHECKPOINTS.values()
-             if (run / model).exists() and (run / norm).exists()]
-    if checkpoint in CHECKPOINTS:
-        saved = [m for m in saved if m[0].name == CHECKPOINTS[checkpoint][0]] or saved
-    if not saved:
-        return None
-    return min(saved, key=lambda m: validation_score(env_id, algo, *m, n_validation)) if len(saved) > 1 else saved[0]
+    saved = saved_checkpoints(run)
+    if checkpoint in saved:
+        return saved[checkpoint]
+    if len(saved) < 2:
+        return next(iter(saved.values()), None)
+    return min(saved.values(), key=lambda m: validation_score(env_id, algo, *m, n_validation))
 
 
 def validation_scores(env_id, make_controller, n_episodes, frame_skip=FRAME_SKIP):

@@ -46,7 +46,7 @@ def main():
         algo = yaml.safe_load((run / "config.yml").read_text())["algo"]
         chosen = chosen_checkpoint(run, algo, args.env, args.checkpoint)
         if chosen is None:
-            parser.error(f"{run} holds no model with its normalisation ({', '.join(dict(CHECKPOINTS.values()))})")
+            parser.error(f"{run} holds neither a best nor a final model with its normalisation")
         rows[f"{run} ({chosen[0].name})"] = controller_for(algo, args.env, *chosen)
     columns = [PRIMARY[task], *args.metric]
     header = " | ".join(f"{c} {m}" if args.metric else c for m in columns for c in args.conditions)

@@ -19,11 +19,11 @@ import numpy as np
 import yaml
 
 from agents.benchmark import (
-    CHECKPOINTS,
     PRIMARY,
     VALIDATION_EPISODES,
     VALIDATION_SEED,
     controller_for,
+    saved_checkpoints,
     validation_scores,
 )
 from parafoil_env.envs import task_for
@@ -54,15 +54,12 @@ def main():
     for run in args.runs:
         algo = yaml.safe_load((run / "config.yml").read_text())["algo"]
         scores = {}
-        for name, (model, norm) in CHECKPOINTS.items():
-            if (run / model).exists():
-                make = controller_for(algo, args.env, run / model, run / norm)
-                scores[name] = validation_scores(args.env, make, n)
-                cells = [mean_and_error(scores[name][:, :m]) for m in (k, n)]
-                print(f"| {run} | {name} | " + " | ".join(f"{m:.3f} +- {e:.3f}" for m, e in cells) + " |",
-                      flush=True)
+        for name, (model, norm) in saved_checkpoints(run).items():
+            scores[name] = validation_scores(args.env, controller_for(algo, args.env, model, norm), n)
+            cells = [mean_and_error(scores[name][:, :m]) for m in (k, n)]
+            print(f"| {run} | {name} | " + " | ".join(f"{m:.3f} +- {e:.3f}" for m, e in cells) + " |", flush=True)
         if not scores:
-            raise SystemExit(f"{run}: neither a best nor a final model")
+            raise SystemExit(f"{run}: neither a best nor a final model with its normalisation")
         chosen.append(min(scores.values(), key=lambda s: s[:, :k].mean()))
         if len(scores) == 2:
             differences.append((run, scores["best"] - scores["final"]))
