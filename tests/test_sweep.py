@@ -128,7 +128,7 @@ def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, quick, tmp_p
     proc = subprocess.Popen(sweep_command(cluster, tmp_path, *args), cwd=ROOT, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
     runs = [tmp_path / f"ppo_heading_seed{s}" for s in range(3)]
-    deadline = time.time() + 120
+    deadline = time.time() + 600                  # a hang guard, as run_sweep's: loaded machines take minutes
     # train_time.txt is a run's last file (after the final model and its normalisation): a model still being
     # written would change its mtime after it is read
     while not any((r / "train_time.txt").exists() for r in runs) and time.time() < deadline:
@@ -136,7 +136,7 @@ def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, quick, tmp_p
     finished = {r: (r / "final_model.zip").stat().st_mtime for r in runs if (r / "train_time.txt").exists()}
     time.sleep(2.0)                                   # they report to Tune; the third trial is starting
     proc.send_signal(signal.SIGINT)                   # Ctrl-C: Tune stops the trials
-    proc.communicate(timeout=120)
+    proc.communicate(timeout=600)
     assert 1 <= len(finished) < 3 and not all((r / "final_model.zip").exists() for r in runs)
     interrupted = {r["trial"]: r for r in json.loads((tmp_path / "sweep.json").read_text())}
     rows = run_sweep(cluster, tmp_path, *args, "--resume")
