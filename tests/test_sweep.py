@@ -49,14 +49,17 @@ def quick(tmp_path_factory):
     return ("--hyperparams", str(path))
 
 
+HANG_GUARD_S = 600                                # no sweep here should run this long; loaded machines take minutes
+
+
 def sweep_command(cluster, out, *args):
     return [sys.executable, "-m", "agents.sweep", "--address", cluster.address, "--node-ip", LOOPBACK,
             "--out", str(out), *args]
 
 
-def run_sweep(cluster, out, *args, timeout=600):          # a hang guard: slow machines take minutes
+def run_sweep(cluster, out, *args):
     proc = subprocess.run(sweep_command(cluster, out, *args), cwd=ROOT, capture_output=True, text=True,
-                          timeout=timeout, env={**os.environ, "PYTHONPATH": str(ROOT)})
+                          timeout=HANG_GUARD_S, env={**os.environ, "PYTHONPATH": str(ROOT)})
     assert proc.returncode == 0, proc.stderr[-3000:]
     return json.loads((out / "sweep.json").read_text())
 
@@ -71,7 +74,7 @@ def test_a_local_sweep_starts_its_own_runtime_on_loopback(cluster, quick, tmp_pa
     env = {k: v for k, v in os.environ.items() if k != "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"}
     command = [sys.executable, "-m", "agents.sweep", "--algos", "ppo", "--envs", HEADING, "--seeds", "0",
                "--timesteps", "2000", "--node-ip", LOOPBACK, "--out", str(tmp_path), *quick]
-    proc = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=600,
+    proc = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=HANG_GUARD_S,
                           env={**env, "PYTHONPATH": str(ROOT)})
     assert proc.returncode == 0, proc.stderr[-3000:]
     rows = json.loads((tmp_path / "sweep.json").read_text())
@@ -113,7 +116,7 @@ def test_a_node_removed_mid_sweep_loses_no_trial(cluster, tmp_path):
         time.sleep(0.1)
     assert not any((r / "train_time.txt").exists() for r in runs)
     cluster.remove_node(extra)
-    _, err = proc.communicate(timeout=600)
+    _, err = proc.communicate(timeout=HANG_GUARD_S)
     assert proc.returncode == 0, err[-3000:]
     rows = json.loads((tmp_path / "sweep.json").read_text())
     assert [r["status"] for r in rows] == ["TERMINATED"] * 3
@@ -128,7 +131,7 @@ def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, quick, tmp_p
     proc = subprocess.Popen(sweep_command(cluster, tmp_path, *args), cwd=ROOT, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
     runs = [tmp_path / f"ppo_heading_seed{s}" for s in range(3)]
-    deadline = time.time() + 600                  # a hang guard, as run_sweep's: loaded machines take minutes
+    deadline = time.time() + HANG_GUARD_S
     # train_time.txt is a run's last file (after the final model and its normalisation): a model still being
     # written would change its mtime after it is read
     while not any((r / "train_time.txt").exists() for r in runs) and time.time() < deadline:
@@ -136,7 +139,7 @@ def test_resume_after_an_interrupt_reruns_nothing_finished(cluster, quick, tmp_p
     finished = {r: (r / "final_model.zip").stat().st_mtime for r in runs if (r / "train_time.txt").exists()}
     time.sleep(2.0)                                   # they report to Tune; the third trial is starting
     proc.send_signal(signal.SIGINT)                   # Ctrl-C: Tune stops the trials
-    proc.communicate(timeout=600)
+    proc.communicate(timeout=HANG_GUARD_S)
     assert 1 <= len(finished) < 3 and not all((r / "final_model.zip").exists() for r in runs)
     interrupted = {r["trial"]: r for r in json.loads((tmp_path / "sweep.json").read_text())}
     rows = run_sweep(cluster, tmp_path, *args, "--resume")
