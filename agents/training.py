@@ -27,7 +27,8 @@ import numpy as np
 import yaml
 
 RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_eval_episodes", "train_on",
-            "residual_scale", "yaw_rate_max_deg", "features", "action_rate_penalty", "actor_smoothness")
+            "residual_scale", "yaw_rate_max_deg", "features", "action_rate_penalty", "actor_smoothness",
+            "exploration_noise")
 # "<algo>_residual": the algorithm as a residual on the task's reference controller; "<algo>_yawrate": the
 # algorithm as the outer loop of NDI, commanding a yaw rate to its inner loop (agents/hybrid.py)
 ALGOS = ("ppo", "sac", "ppo_residual", "ppo_yawrate")
@@ -335,6 +336,11 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     n_eval = int(entry.get("n_eval_episodes", 8))
     algo_kwargs = linear_schedules({k: v for k, v in entry.items() if k not in RUN_KEYS})
     policy = algo_kwargs.pop("policy", "MlpPolicy")
+    noise = None
+    if entry.get("exploration_noise") is not None:          # null: off
+        from agents.exploration import noise_ceiling, validate_noise_schedule
+
+        noise = noise_ceiling(*validate_noise_schedule(entry["exploration_noise"], algo, algo_kwargs))
     run = Path(output or f"runs/{run_name(algo, env_id, seed)}")
     run.mkdir(parents=True, exist_ok=True)
     (run / "config.yml").write_text(yaml.safe_dump({"algo": algo, "backend": backend, "env_id": env_id, "seed": seed,
@@ -381,7 +387,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     if resume:
         history.restore(model.logger, evaluation)
     callbacks = CallbackList([evaluation, _checkpoint_callback(max(1, checkpoint_freq or 5 * eval_freq * n_envs),
-                                                               checkpoints)])
+                                                               checkpoints)] + ([] if noise is None else [noise]))
     remaining = total - model.num_timesteps
     started = time.time()
     try:

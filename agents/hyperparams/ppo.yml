@@ -1,6 +1,7 @@
 # PPO hyperparameters per environment (rl-zoo3 style). Keys other than the run's own
 # (agents/training.py:RUN_KEYS: n_timesteps, n_envs, env_kwargs, normalize, eval_freq, n_eval_episodes,
-# train_on, residual_scale, features, action_rate_penalty) go to stable_baselines3.PPO.
+# train_on, residual_scale, yaw_rate_max_deg, features, action_rate_penalty, exploration_noise) go to
+# stable_baselines3.PPO.
 # train_on: benchmark = one agent for all benchmark conditions (agents/evaluation.py:TRAINING_MIX).
 # 64 envs x 128 steps per rollout, 5 epochs of 4 minibatches of 2048: 17-22k env-steps/s on one core
 # (benchmarks/training_speed.py; the former 16 x 256, 10 epochs of 256: 5.9k). Budgets from the
