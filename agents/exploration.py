@@ -16,10 +16,12 @@ import math
 ALGOS = ("ppo", "ppo_residual", "ppo_yawrate")
 
 
-def validate_noise_schedule(settings, algo, algo_kwargs):
+def validate_noise_schedule(settings, algo, algo_kwargs, backend="sb3"):
     """(s, f): the log standard deviation the cap starts from and the one it ends at, checked."""
     if algo not in ALGOS:
         raise ValueError(f"exploration_noise caps PPO's log_std, not {algo}'s")
+    if backend != "sb3":
+        raise ValueError(f"exploration_noise caps SB3's torch log_std; backend {backend!r} is not supported")
     if not isinstance(settings, dict) or set(settings) != {"final_log_std"}:
         raise ValueError(f"exploration_noise must be {{final_log_std: f}}, got {settings!r}")
     if algo_kwargs.get("use_sde"):

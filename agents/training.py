@@ -340,7 +340,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     if entry.get("exploration_noise") is not None:          # null: off
         from agents.exploration import noise_ceiling, validate_noise_schedule
 
-        noise = noise_ceiling(*validate_noise_schedule(entry["exploration_noise"], algo, algo_kwargs))
+        noise = noise_ceiling(*validate_noise_schedule(entry["exploration_noise"], algo, algo_kwargs, backend))
     run = Path(output or f"runs/{run_name(algo, env_id, seed)}")
     run.mkdir(parents=True, exist_ok=True)
     (run / "config.yml").write_text(yaml.safe_dump({"algo": algo, "backend": backend, "env_id": env_id, "seed": seed,

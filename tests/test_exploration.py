@@ -29,12 +29,15 @@ def test_the_noise_cap_falls_linearly_over_the_run_and_holds_the_policy_below_it
 
 @pytest.mark.parametrize("settings, algo, extra, match", [
     ({"final_log_std": -2.0}, "sac", {"learning_starts": 10}, "not sac's"),
+    ({"final_log_std": -2.0}, "ppo", {"backend": "sbx"}, "backend 'sbx'"),
     ({"final_log_std": 0.0}, "ppo", {}, "at most log_std_init"),
     ({"final_log_std": float("nan")}, "ppo", {}, "finite final_log_std"),
     ({"final": -2.0}, "ppo", {}, "final_log_std: f"),
     ({"final_log_std": -2.0}, "ppo", {"use_sde": True}, "use_sde"),
 ])
 def test_bad_noise_schedules_are_refused(tmp_path, settings, algo, extra, match):
+    extra = dict(extra)
+    backend = extra.pop("backend", "sb3")
     with pytest.raises(ValueError, match=match):
-        train(algo, HEADING, timesteps=10, output=tmp_path / "run", progress_bar=False,
+        train(algo, HEADING, timesteps=10, output=tmp_path / "run", progress_bar=False, backend=backend,
               overrides={**TINY, **extra, "exploration_noise": settings})
