@@ -23,7 +23,9 @@ SCHEMA = base.task_schema(
                               "on leaving the region or diverging"),
            Term("touchdown_speed", 5.0, "-|payload velocity| / 5 m/s at touchdown"),
            Term("glide", 0.0, "reduction of the predicted miss / 10 m, per step (the touchdown point at the "
-                              "current ground velocity and sink rate; off by default)")],
+                              "current ground velocity and sink rate; off by default)"),
+           Term("precision", 0.0, "-sqrt(distance / success radius) at touchdown, steep near a zero miss, as "
+                                  "the miss term on leaving the region or diverging (off by default)")],
     obs=[Obs("target_forward", "forward distance to the target", "heading frame, m", 500.0),
          Obs("target_right", "rightward distance to the target", "heading frame, m", 500.0),
          Obs("height", "height of the joint C", "m", 600.0),
@@ -61,6 +63,7 @@ def landing_evaluate(X, B, W, P, TASK, T_, OBS, TERMS, METRICS, CODE, SUCCESS):
         TERMS[i, R.glide] = 0.0 if math.isnan(previous) or CODE[i] == base.NONFINITE else (previous - predicted) / 10.0
         task[T.previous_predicted_miss_m] = predicted
         TERMS[i, R.miss] = 0.0
+        TERMS[i, R.precision] = 0.0
         TERMS[i, R.touchdown_speed] = 0.0
         SUCCESS[i] = False
         height, vel = (0.0, (0.0, 0.0, 0.0)) if CODE[i] == base.NONFINITE else base.payload_height_and_velocity(x, p)
@@ -74,11 +77,13 @@ def landing_evaluate(X, B, W, P, TASK, T_, OBS, TERMS, METRICS, CODE, SUCCESS):
                 CODE[i] = base.TOUCHDOWN
                 SUCCESS[i] = dist <= success_radius
                 TERMS[i, R.miss] = -dist / success_radius
+                TERMS[i, R.precision] = -math.sqrt(dist / success_radius)
                 TERMS[i, R.touchdown_speed] = -math.sqrt(vel[0] ** 2 + vel[1] ** 2 + vel[2] ** 2) / 5.0
             elif dist > task[T.region_radius_m]:
                 CODE[i] = base.LEFT_REGION
         if CODE[i] >= base.NONFINITE or CODE[i] == base.LEFT_REGION:
             TERMS[i, R.miss] = -task[T.region_radius_m] / success_radius
+            TERMS[i, R.precision] = -math.sqrt(task[T.region_radius_m] / success_radius)
 
 
 class LandingTask(Task):
