@@ -171,7 +171,6 @@ def test_the_precision_term_is_the_square_root_of_the_heading_term():
         assert reward == pytest.approx(info["reward_heading"] + info["reward_effort"] + info["reward_precision"])
 
 
-
 def test_the_landing_precision_term_is_the_square_root_of_the_miss_term_at_touchdown():
     """Off by default; weighted 3, 0 in flight and -3 sqrt(distance / success radius) at touchdown."""
     env = gym.make("Parafoil9DOF-LandingZone-v0", reward_weights={"precision": 3.0})
@@ -185,6 +184,7 @@ def test_the_landing_precision_term_is_the_square_root_of_the_miss_term_at_touch
             assert info["reward_precision"] == 0.0
     assert info["reward_precision"] == pytest.approx(-3.0 * math.sqrt(info["distance_m"] / 50.0), rel=1e-12)
     assert info["reward_precision"] == pytest.approx(-3.0 * math.sqrt(-info["reward_miss"] / 10.0), rel=1e-12)
+
 
 def test_steady_wind_carries_the_glide():
     """Zero action in a steady wind: same air-relative motion, ground track shifted by wind x time."""
