@@ -63,7 +63,6 @@ def landing_evaluate(X, B, W, P, TASK, T_, OBS, TERMS, METRICS, CODE, SUCCESS):
         TERMS[i, R.glide] = 0.0 if math.isnan(previous) or CODE[i] == base.NONFINITE else (previous - predicted) / 10.0
         task[T.previous_predicted_miss_m] = predicted
         TERMS[i, R.miss] = 0.0
-        TERMS[i, R.precision] = 0.0
         TERMS[i, R.touchdown_speed] = 0.0
         SUCCESS[i] = False
         height, vel = (0.0, (0.0, 0.0, 0.0)) if CODE[i] == base.NONFINITE else base.payload_height_and_velocity(x, p)
@@ -77,13 +76,13 @@ def landing_evaluate(X, B, W, P, TASK, T_, OBS, TERMS, METRICS, CODE, SUCCESS):
                 CODE[i] = base.TOUCHDOWN
                 SUCCESS[i] = dist <= success_radius
                 TERMS[i, R.miss] = -dist / success_radius
-                TERMS[i, R.precision] = -math.sqrt(dist / success_radius)
                 TERMS[i, R.touchdown_speed] = -math.sqrt(vel[0] ** 2 + vel[1] ** 2 + vel[2] ** 2) / 5.0
             elif dist > task[T.region_radius_m]:
                 CODE[i] = base.LEFT_REGION
         if CODE[i] >= base.NONFINITE or CODE[i] == base.LEFT_REGION:
             TERMS[i, R.miss] = -task[T.region_radius_m] / success_radius
-            TERMS[i, R.precision] = -math.sqrt(task[T.region_radius_m] / success_radius)
+        # the precision term: the square root of the miss term, steep near a zero miss
+        TERMS[i, R.precision] = -math.sqrt(-TERMS[i, R.miss]) if TERMS[i, R.miss] < 0.0 else 0.0
 
 
 class LandingTask(Task):
