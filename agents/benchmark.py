@@ -301,20 +301,49 @@ def markdown(results, n_episodes, base_seed=BASE_SEED):
     return "\n".join(lines) + "\n"
 
 
+GAPS_NOTE = ("Each learner's 95 % interval's top minus the reference's interval's bottom, in the primary "
+             "score's unit: below 0 the verdict is 'better'.")
+
+
+def gap_to_better(rl, reference):
+    """How far `rl` is from 'better' by `verdict`'s rule: the top of its 95 % interval minus the bottom of
+    the reference's (below 0: better)."""
+    return rl["ci95"][1] - reference["ci95"][0]
+
+
 def verdict(rl, reference):
     """'better' / 'worse' where the 95 % intervals of the IQMs do not overlap, else 'within 5 %' of
     the reference's IQM or 'tie' (lower scores are better)."""
-    if rl["ci95"][1] < reference["ci95"][0]:
+    if gap_to_better(rl, reference) < 0:
         return "better"
     if rl["ci95"][0] > reference["ci95"][1]:
         return "worse"
     return "within 5 %" if abs(rl["iqm"] - reference["iqm"]) <= 0.05 * abs(reference["iqm"]) else "tie"
 
 
+def algos_in(results):
+    """The algorithms with rows in `results`, in ALGOS's order."""
+    return [a for a in ALGOS if any(a in e["rl"] for e in results.values())]
+
+
+def gaps(results):
+    """One line per task and condition: each algorithm's `gap_to_better`, in the primary score's unit."""
+    algos = algos_in(results)
+    lines = ["| task | condition | score | " + " | ".join(algo_label(a) for a in algos) + " |",
+             "|---|---|---|" + "---:|" * len(algos)]
+    for key, entry in results.items():
+        env_id, condition = key.split("|")
+        cells = ["-" if (rl := entry["rl"].get(a)) is None else f"{gap_to_better(rl, entry['reference']):+.3g}"
+                 for a in algos]
+        lines.append(f"| {task_for(env_id).short_name()} | {condition} | {PRIMARY[task_for(env_id).name]} | "
+                     + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def headline(results):
     """One line per task and condition: the reference's and each algorithm's IQM [95 % CI] of the
     primary score, with the verdict against the reference (and CEP50 / CEP90 for landing)."""
-    algos = [a for a in ALGOS if any(a in e["rl"] for e in results.values())]
+    algos = algos_in(results)
     lines = ["| task | condition | score (lower is better) | reference | "
              + " | ".join(algo_label(a) for a in algos) + " |",
              "|---|---|---|---|" + "---|" * len(algos)]
@@ -514,7 +543,7 @@ def main(argv=None):
         times = "\n## Training runs\n\n" + run_record.training_times(record, prefix)
         run_record.plot(record, args.out / "learning_curves.png", (prefix,))
     summary = "" if args.baselines_only else f"## Headline: IQM [95 % CI], verdict against the reference\n\n" \
-        f"{headline(results)}\n## All rows\n\n"
+        f"{headline(results)}\n## Distance to 'better'\n\n{GAPS_NOTE}\n\n{gaps(results)}\n## All rows\n\n"
     (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{summary}{table}\nEvaluation time "
                                            f"{time.time() - started:.0f} s{note}.\n" + times)
     if not args.update:          # the figure shows every task and algorithm; an update evaluates some
@@ -526,6 +555,7 @@ def main(argv=None):
     print(table)
     if not args.baselines_only:
         print(headline(results))
+        print(gaps(results))
     return results
 
 

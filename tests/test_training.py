@@ -188,6 +188,7 @@ def test_quick_benchmark_runs_end_to_end(tmp_path):
     assert all(e["train_time"].endswith("steps") and e["env_id"] == "Parafoil9DOF-LandingZone-v0"
                for e in record.values())
     assert "| SAC | landingzone | 0 | 600 |" in (tmp_path / "benchmark.md").read_text()
+    assert benchmark.gaps(data) in (tmp_path / "benchmark.md").read_text()
     # an update of the analytic rows re-evaluates them identically, keeps the learned rows and the figure
     (tmp_path / "benchmark_trajectories.png").unlink()
     benchmark.main(["--baselines-only", "--update", "--out", str(tmp_path), "--env", "Parafoil9DOF-LandingZone-v0",
@@ -282,6 +283,19 @@ def test_an_update_replaces_only_the_evaluated_algorithms_rows():
     update["task|nominal"]["controllers"]["guidance"] = [{"miss_m": 1.001}]
     with pytest.raises(ValueError, match="guidance"):
         benchmark.merge(stored, update, ["sac"])
+
+
+def test_the_distance_to_better_is_below_zero_exactly_where_the_verdict_is_better():
+    reference = {"name": "NDI", "iqm": 0.5, "ci95": [0.4, 0.6]}
+    rl = {"ppo": {"iqm": 0.35, "ci95": [0.3, 0.39]}, "sac": {"iqm": 0.6, "ci95": [0.5, 0.7]},
+          "ppo_residual": {"iqm": 0.49, "ci95": [0.42, 0.55]},
+          "ppo_yawrate": {"iqm": 0.37, "ci95": [0.33, 0.4]}}        # its interval ends where the reference's begins
+    results = {"Parafoil9DOF-Heading-v0|strong": {"rl": rl, "reference": reference}}
+    assert [benchmark.verdict(r, reference) for r in rl.values()] == ["better", "tie", "within 5 %", "tie"]
+    assert [round(benchmark.gap_to_better(r, reference), 12) for r in rl.values()] == [-0.01, 0.3, 0.15, 0.0]
+    header, _, row = benchmark.gaps(results).splitlines()
+    assert header == "| task | condition | score | PPO | SAC | PPO residual | PPO yaw-rate |"
+    assert row == "| heading | strong | heading_excess_deg | -0.01 | +0.3 | +0.15 | +0 |"
 
 
 def test_enjoy_renders_a_rollout(tmp_path):
