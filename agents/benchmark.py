@@ -333,10 +333,10 @@ def gaps(results):
              "|---|---|---|" + "---:|" * len(algos)]
     for key, entry in results.items():
         env_id, condition = key.split("|")
+        task = task_for(env_id)
         cells = ["-" if (rl := entry["rl"].get(a)) is None else f"{gap_to_better(rl, entry['reference']):+.3g}"
                  for a in algos]
-        lines.append(f"| {task_for(env_id).short_name()} | {condition} | {PRIMARY[task_for(env_id).name]} | "
-                     + " | ".join(cells) + " |")
+        lines.append(f"| {task.short_name()} | {condition} | {PRIMARY[task.name]} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
