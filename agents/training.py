@@ -141,18 +141,24 @@ def linear_schedules(algo_kwargs):
     return out
 
 
+TRAIN_ON = ("benchmark", "conditions")
+
+
 def training_distribution(name):
-    """Environment keywords of a `train_on` entry: None (the env's defaults) or "benchmark"
-    (`agents.evaluation.TRAINING_MIX`: the benchmark's winds, turbulence and plant ranges)."""
+    """Environment keywords of a `train_on` entry: None (the env's defaults), "benchmark"
+    (`agents.evaluation.TRAINING_MIX`: the benchmark's winds, turbulence and plant ranges, every episode
+    drawing each from its whole range) or "conditions" (the benchmark's four conditions themselves, one
+    drawn per episode: the test scenarios' distribution)."""
     if name is None:
         return {}
-    if name != "benchmark":
-        raise ValueError(f"train_on must be 'benchmark' or absent, got {name!r}")
+    if name not in TRAIN_ON:
+        raise ValueError(f"train_on must be one of {TRAIN_ON} or absent, got {name!r}")
     import json
 
-    from agents.evaluation import TRAINING_MIX
+    from agents.evaluation import CONDITIONS, TRAINING_MIX
 
-    return json.loads(json.dumps(TRAINING_MIX))          # lists, as a YAML file would give them
+    kwargs = TRAINING_MIX if name == "benchmark" else {"condition_mix": list(CONDITIONS.values())}
+    return json.loads(json.dumps(kwargs))          # lists, as a YAML file would give them
 
 
 def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=None, yaw_rate_max=None,

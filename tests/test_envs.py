@@ -225,6 +225,41 @@ def test_turbulence_range_is_drawn_per_episode_and_a_fixed_intensity_draws_nothi
             gym.make_vec("Parafoil9DOF-Heading-v0", num_envs=2, turbulence_w20=bad)
 
 
+def test_a_condition_mix_draws_one_whole_condition_per_episode():
+    """`condition_mix`: each episode takes one entry's wind range, turbulence and plant together (so calm air
+    with the nominal plant happens, which the ranges drawn independently never give); one entry is the
+    plain keywords to the last digit; the keywords beside a mix, or a malformed mix, are refused."""
+    mix = [{}, {"wind_speed": (2.0, 5.0), "turbulence_w20": 7.7},
+           {"domain_randomization": {"payload_mass": (110.0, 160.0)}}]
+    env = gym.make_vec("Parafoil9DOF-Heading-v0", num_envs=300, condition_mix=mix)
+    env.reset(seed=2)
+    sim = env.unwrapped.engine.sim
+    speed = np.linalg.norm(sim.W, axis=1)
+    mass = np.array([m.params.payload_mass for m in sim.row_models])
+    nominal_mass = sim.model.params.payload_mass
+    calm, windy, heavy = (speed == 0) & (sim.W20 == 0), (speed >= 2.0) & (sim.W20 == 7.7), mass != nominal_mass
+    assert np.all(calm | windy) and not np.any(windy & heavy)         # the gusts never come with another plant
+    assert np.all(speed[windy] <= 5.0) and np.all((mass[heavy] >= 110.0) & (mass[heavy] <= 160.0))
+    shares = np.array([(calm & ~heavy).sum(), windy.sum(), heavy.sum()]) / 300
+    assert np.all(np.abs(shares - 1 / 3) < 0.1)                       # each entry as likely
+    single, plain = (gym.make_vec("Parafoil9DOF-Heading-v0", num_envs=4, frame_skip=5, **kw)
+                     for kw in ({"condition_mix": [mix[1]]}, mix[1]))
+    actions = np.random.default_rng(0).uniform(-1, 1, (40, 4, 2))
+    for e in (single, plain):
+        e.reset(seed=9)
+        for a in actions:
+            e.step(a)
+    assert np.array_equal(single.unwrapped.engine.sim.X, plain.unwrapped.engine.sim.X)
+    for bad, match in (({"condition_mix": mix, "wind_speed": (0.0, 1.0)}, "inside its entries"),
+                       ({"condition_mix": mix, "turbulence_w20": 3.0}, "inside its entries"),
+                       ({"condition_mix": []}, "non-empty list"), ({"condition_mix": {"wind_speed": (0, 1)}}, "list"),
+                       ({"condition_mix": [{"wind": (0, 1)}]}, "keys from"),
+                       ({"condition_mix": [{"wind_speed": (3.0, 1.0)}]}, "wind_speed"),
+                       ({"condition_mix": [{"turbulence_w20": -1.0}]}, "turbulence_w20")):
+        with pytest.raises(ValueError, match=match):
+            gym.make_vec("Parafoil9DOF-Heading-v0", num_envs=2, **bad)
+
+
 def test_the_observed_air_data_are_relative_to_the_air_asked_for():
     """air_data: "local", the local air (steady wind plus gusts): the canopy weathervanes into it, so in
     turbulence those angles stay near the glide's while the angles to the steady wind ("steady") carry the

@@ -41,6 +41,23 @@ def test_unknown_algorithm_env_and_bad_file_give_clear_errors(tmp_path):
         train("ppo", timesteps=64, hyperparams=bad, output=tmp_path / "run", progress_bar=False)
 
 
+def test_train_on_conditions_trains_on_the_benchmarks_conditions_and_a_bad_name_is_refused(tmp_path):
+    """`train_on: conditions`: the env's `condition_mix` is the benchmark's four conditions, in the run's
+    config.yml (the record of what it trained on); `benchmark` keeps the independent ranges."""
+    from agents.evaluation import CONDITIONS, TRAINING_MIX
+
+    file = tmp_path / "conditions.yml"
+    file.write_text("Parafoil9DOF-Heading-v0: {base: ppo, train_on: conditions, n_envs: 4, n_steps: 16, "
+                    "batch_size: 32, n_eval_episodes: 1}\n")
+    run = train("ppo", timesteps=64, hyperparams=file, output=tmp_path / "run", progress_bar=False)
+    env_kwargs = yaml.safe_load((run / "config.yml").read_text())["hyperparameters"]["env_kwargs"]
+    assert env_kwargs["condition_mix"] == json.loads(json.dumps(list(CONDITIONS.values())))
+    assert not set(TRAINING_MIX) & set(env_kwargs)
+    file.write_text("Parafoil9DOF-Heading-v0: {base: ppo, train_on: mismatch}\n")
+    with pytest.raises(ValueError, match="train_on must be one of"):
+        train("ppo", timesteps=64, hyperparams=file, output=tmp_path / "bad", progress_bar=False)
+
+
 def test_an_entry_based_on_another_algorithms_takes_its_settings_under_its_own(tmp_path):
     heading = "Parafoil9DOF-Heading-v0"
     hybrid, plain = load_hyperparams("ppo_yawrate", heading), load_hyperparams("ppo", heading)

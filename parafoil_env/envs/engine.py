@@ -8,6 +8,7 @@ time limit (`max_episode_seconds`, optionally capped by `max_episode_steps`).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -97,6 +98,30 @@ def turbulence_range(turbulence_w20):
     return lo, hi
 
 
+class Condition(NamedTuple):
+    """What an episode's air and plant are drawn from: the steady wind's speed range (m/s), the Dryden
+    intensity W20's range (m/s) and the domain-randomisation ranges (None: the nominal plant)."""
+    wind_speed: tuple
+    turbulence_w20: tuple
+    domain_randomization: dict | None
+
+
+def condition_mixture(entries, make_condition):
+    """`condition_mix`: a non-empty list of dicts with the keys `wind_speed`, `turbulence_w20` and
+    `domain_randomization` (each optional, the Engine's defaults otherwise); every episode draws one
+    entry, each as likely, and then its wind, turbulence and plant."""
+    keys = ("wind_speed", "turbulence_w20", "domain_randomization")
+    if isinstance(entries, dict | str) or not hasattr(entries, "__len__") or len(entries) == 0:
+        raise ValueError(f"condition_mix must be a non-empty list of dicts with keys from {keys}, got {entries!r}")
+    out = []
+    for entry in entries:
+        if not isinstance(entry, dict) or set(entry) - set(keys):
+            raise ValueError(f"condition_mix entries are dicts with keys from {keys}, got {entry!r}")
+        out.append(make_condition(entry.get("wind_speed"), entry.get("turbulence_w20", 0.0),
+                                  entry.get("domain_randomization")))
+    return tuple(out)
+
+
 class Engine:
     """A task, its simulator and its reward weights for N parafoils.
 
@@ -108,11 +133,13 @@ class Engine:
     steady wind plus turbulence (`Simulator.WT`), what an air-data probe reads and NDI inverts;
     "estimated" the steady wind as the sensors estimate it, the local air low-passed per step
     (`WindEstimator`, as the analytic controllers' `wind="estimated"`), so that the gusts show
-    without the environment's steady wind (an oracle)."""
+    without the environment's steady wind (an oracle).
+    `condition_mix`: instead of one `wind_speed`, `turbulence_w20` and `domain_randomization`, a list of
+    them (`condition_mixture`), one drawn per episode."""
 
     def __init__(self, task, n, frame_skip=1, brake_rate=1.0, wind_speed=None, turbulence_w20=0.0,
                  domain_randomization=None, reward_weights=None, params=None, max_episode_seconds=None,
-                 max_episode_steps=None, air_data="steady", **task_options):
+                 max_episode_steps=None, air_data="steady", condition_mix=None, **task_options):
         if air_data not in AIR_DATA:
             raise ValueError(f"air_data must be one of {AIR_DATA}, got {air_data!r}")
         self.air_data = air_data
@@ -120,14 +147,15 @@ class Engine:
         self.task = task_cls(**task_options)
         schema = self.task.schema
         self.n = n
-        self.turbulence_w20 = turbulence_range(turbulence_w20)
+        if condition_mix is None:
+            self.conditions = (self._condition(wind_speed, turbulence_w20, domain_randomization),)
+        elif wind_speed is not None or domain_randomization is not None or np.any(turbulence_w20):
+            raise ValueError("condition_mix sets each episode's wind_speed, turbulence_w20 and "
+                             "domain_randomization: give them inside its entries, not beside it")
+        else:
+            self.conditions = condition_mixture(condition_mix, self._condition)
         self.sim = Simulator(n, params=params, frame_skip=frame_skip, brake_rate=brake_rate,
-                             turbulence_w20=self.turbulence_w20[1])
-        self.randomization = validate_randomization(domain_randomization)
-        lo, hi = self.task.default_wind_speed if wind_speed is None else (float(v) for v in wind_speed)
-        if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo <= hi):
-            raise ValueError(f"wind_speed must be a range 0 <= low <= high in m/s, got {wind_speed!r}")
-        self.wind_speed = (lo, hi)
+                             turbulence_w20=max(c.turbulence_w20[1] for c in self.conditions))
         weights = schema.default_weights
         for key, value in (reward_weights or {}).items():
             if key not in weights:
@@ -150,6 +178,12 @@ class Engine:
         self._terminated = np.zeros(n, dtype=np.bool_)
         self._truncated = np.zeros(n, dtype=np.bool_)
         self.wind_estimator = WindEstimator(n, self.dt) if air_data == "estimated" else None
+
+    def _condition(self, wind_speed, turbulence_w20, domain_randomization):
+        lo, hi = self.task.default_wind_speed if wind_speed is None else (float(v) for v in wind_speed)
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo <= hi):
+            raise ValueError(f"wind_speed must be a range 0 <= low <= high in m/s, got {wind_speed!r}")
+        return Condition((lo, hi), turbulence_range(turbulence_w20), validate_randomization(domain_randomization))
 
     @property
     def dt(self):
@@ -198,12 +232,13 @@ class Engine:
     def reset_rows(self, rows, rngs):
         for i in rows:
             rng = rngs[i]
-            speed, direction = rng.uniform(*self.wind_speed), rng.uniform(-math.pi, math.pi)
+            # one condition draws nothing here; a mixture draws this episode's entry first
+            c = self.conditions[0] if len(self.conditions) == 1 else self.conditions[rng.integers(len(self.conditions))]
+            speed, direction = rng.uniform(*c.wind_speed), rng.uniform(-math.pi, math.pi)
             wind = (speed * math.cos(direction), speed * math.sin(direction), 0.0)
-            lo, hi = self.turbulence_w20
-            if lo < hi:                           # a range: this episode's intensity (a fixed one draws nothing)
-                self.sim.W20[i] = rng.uniform(lo, hi)
-            self.task.reset_row(self.sim, self.TASK, i, rng, self.randomization, wind)
+            lo, hi = c.turbulence_w20
+            self.sim.W20[i] = rng.uniform(lo, hi) if lo < hi else lo   # a fixed intensity draws nothing
+            self.task.reset_row(self.sim, self.TASK, i, rng, c.domain_randomization, wind)
         if self.wind_estimator is not None:
             restarted = np.zeros(self.n, dtype=bool)
             for i in rows:

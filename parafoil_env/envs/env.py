@@ -154,7 +154,8 @@ def env_docstring(task):
     wind, "local" the local air, turbulence included (what an air-data probe reads), "estimated" the
     sensors' low-passed estimate of the steady wind (the analytic controllers'); `domain_randomization`
     {{"payload_mass": (lo, hi), "rigging_deg": (lo, hi), "lift_scale": (lo, hi),
-    "drag_scale": (lo, hi)}} drawn per episode; `reward_weights`; `params` a
+    "drag_scale": (lo, hi)}} drawn per episode; `condition_mix` a list of dicts with those three
+    keys, one drawn per episode, each as likely (instead of them); `reward_weights`; `params` a
     `ParafoilParams`; `max_episode_seconds` (the time limit, the same for every
     frame skip; default {task.max_episode_seconds:g} s); `max_episode_steps` (a cap in steps, as
     Gymnasium's TimeLimit); and the task's own keywords:
