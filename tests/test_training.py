@@ -61,9 +61,10 @@ def test_train_on_conditions_trains_on_the_benchmarks_conditions_and_a_bad_name_
 def test_an_entry_based_on_another_algorithms_takes_its_settings_under_its_own(tmp_path):
     heading = "Parafoil9DOF-Heading-v0"
     hybrid, plain = load_hyperparams("ppo_yawrate", heading), load_hyperparams("ppo", heading)
-    assert {k: v for k, v in hybrid.items() if k not in ("yaw_rate_max_deg", "n_timesteps")} == \
-        {k: v for k, v in plain.items() if k != "n_timesteps"}
+    own = ("yaw_rate_max_deg", "n_timesteps", "train_on")
+    assert {k: v for k, v in hybrid.items() if k not in own} == {k: v for k, v in plain.items() if k not in own}
     assert hybrid["yaw_rate_max_deg"] == 15.0 and hybrid["n_timesteps"] == 3000000 != plain["n_timesteps"]
+    assert hybrid["train_on"] == "benchmark" != plain["train_on"]
     bad = tmp_path / "bad.yml"
     bad.write_text(f"{heading}: {{base: dqn}}\n")
     with pytest.raises(ValueError, match="base must be one of"):

@@ -2,7 +2,8 @@
 # (agents/training.py:RUN_KEYS: n_timesteps, n_envs, env_kwargs, normalize, eval_freq, n_eval_episodes,
 # train_on, residual_scale, yaw_rate_max_deg, features, action_rate_penalty, exploration_noise) go to
 # stable_baselines3.PPO.
-# train_on: benchmark = one agent for all benchmark conditions (agents/evaluation.py:TRAINING_MIX).
+# train_on: one agent for all benchmark conditions: `benchmark` draws the wind, turbulence and plant each from its
+# range (agents/evaluation.py:TRAINING_MIX), `conditions` one of the four conditions per episode.
 # 64 envs x 128 steps per rollout, 5 epochs of 4 minibatches of 2048: 17-22k env-steps/s on one core
 # (benchmarks/training_speed.py; the former 16 x 256, 10 epochs of 256: 5.9k). Budgets from the
 # learning curves (docs/TRAINING.md).
@@ -15,7 +16,10 @@ Parafoil9DOF-Heading-v0: &defaults
   n_timesteps: 5000000
   n_envs: 64
   policy: MlpPolicy
-  train_on: benchmark
+  # heading: the benchmark's four conditions, one per episode (train_on: conditions; the other tasks keep the
+  # independent ranges, train_on: benchmark): 6.839 deg on validation against 6.969, the mean of five seeds
+  # (docs/TRAINING.md)
+  train_on: conditions
   normalize: {norm_obs: true, norm_reward: true}
   n_steps: 128
   batch_size: 2048
@@ -35,6 +39,7 @@ Parafoil9DOF-Heading-v0: &defaults
 
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
+  train_on: benchmark
   # the former defaults (heading's changes not tried here: 64 x 64, the learning rate constant)
   learning_rate: 3.0e-4
   policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}
@@ -50,6 +55,7 @@ Parafoil9DOF-HeightLoss-v0:
 
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
+  train_on: benchmark
   # 128 x 128 as heading: final models 51.0-59.6 m on validation (mean over the conditions) against
   # 55.8-62.6 m with 64 x 64, every seed better (docs/TRAINING.md); the learning rate constant
   learning_rate: 3.0e-4

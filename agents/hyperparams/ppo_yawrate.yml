@@ -11,6 +11,8 @@
 Parafoil9DOF-Heading-v0:
   base: ppo
   yaw_rate_max_deg: 15.0
+  # the independent ranges it was trained on (ppo.yml's heading entry trains on the four conditions since)
+  train_on: benchmark
   # 3M (ppo.yml: 5M; about 15 min per run here, NDI's inner loop in Python): at 1.5M four of five seeds still
   # gained 5-20 per 0.3M steps; with the design every seed still gained at 3M (docs/TRAINING.md)
   n_timesteps: 3000000

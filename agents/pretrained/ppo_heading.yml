@@ -7,28 +7,32 @@ hyperparameters:
   ent_coef: 0.0
   env_kwargs:
     air_data: estimated
-    domain_randomization:
-      drag_scale:
-      - 0.95
-      - 1.1
-      lift_scale:
-      - 0.95
-      - 1.05
-      payload_mass:
-      - 110.0
-      - 160.0
-      rigging_deg:
+    condition_mix:
+    - {}
+    - turbulence_w20: 7.7
+      wind_speed:
+      - 0.0
+      - 5.0
+    - turbulence_w20: 15.4
+      wind_speed:
+      - 0.0
       - 8.0
-      - 10.0
+    - domain_randomization:
+        drag_scale:
+        - 0.95
+        - 1.1
+        lift_scale:
+        - 0.95
+        - 1.05
+        payload_mass:
+        - 110.0
+        - 160.0
+        rigging_deg:
+        - 8.0
+        - 10.0
     frame_skip: 5
     reward_weights:
       precision: 2.0
-    turbulence_w20:
-    - 0.0
-    - 15.4
-    wind_speed:
-    - 0.0
-    - 8.0
   eval_freq: 100000
   gae_lambda: 0.95
   gamma: 0.98
@@ -47,7 +51,7 @@ hyperparameters:
     net_arch:
     - 128
     - 128
-  train_on: benchmark
+  train_on: conditions
 n_envs: 64
 seed: 2
 timesteps: 5000000
