@@ -268,7 +268,19 @@ def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_sk
             algo: find_models(runs, algo, env_id, seeds, pretrained, checkpoint, n_validation) for algo in algos}
         blocks += [(env_id, condition, models, n_episodes, base_seed, frame_skip) for condition in conditions]
     entries = in_processes(evaluate_block, blocks, workers)
-    return {f"{block[0]}|{block[1]}": entry for block, entry in zip(blocks, entries, strict=True)}
+    results = {f"{block[0]}|{block[1]}": entry for block, entry in zip(blocks, entries, strict=True)}
+    if not pretrained:           # the training runs behind each learned row: its curves and times
+        for (_, _, models, *_), entry in zip(blocks, entries, strict=True):
+            for algo, rl in entry["rl"].items():
+                rl["runs"] = [str(Path(model).parent) for _, model, _ in models[algo]]
+    return results
+
+
+def training_runs(results):
+    """The run directories behind the learned rows of `results` (stored rows included after an update:
+    each row names its own), in order of first appearance."""
+    return list(dict.fromkeys(run for entry in results.values() for rl in entry["rl"].values()
+                              for run in rl.get("runs", ())))
 
 
 HEIGHT_LOSS_LIMIT_S = task_for("height_loss").max_episode_seconds
@@ -534,14 +546,13 @@ def main(argv=None):
     (args.out / "benchmark.json").write_text(json.dumps(results, indent=1, default=float))
     table = markdown(results, args.episodes, args.base_seed)
     times = ""
-    runs = [] if args.pretrained or args.baselines_only else [
-        run for env_id in args.env for algo in args.algos for seed in args.seeds
-        if (run := Path(args.runs) / run_name(algo, env_id, seed)).joinpath("progress.csv").exists()]
-    if runs:                     # none: the analytic rows only, and no learning curves to draw
-        record = run_record.add(runs, args.out / "training_runs.json")
-        prefix = f"{Path(args.runs)}/"
-        times = "\n## Training runs\n\n" + run_record.training_times(record, prefix)
-        run_record.plot(record, args.out / "learning_curves.png", (prefix,))
+    if runs := training_runs(results):   # none: analytic or pretrained rows only, no learning curves to draw
+        present = [run for run in runs if Path(run, "progress.csv").exists()]
+        record = run_record.add(present, args.out / "training_runs.json")
+        shown = {run: record[run] for run in runs if run in record}
+        prefixes = tuple(dict.fromkeys(f"{Path(run).parent}/" for run in shown))
+        times = "\n## Training runs\n\n" + run_record.training_times(shown, prefixes)
+        run_record.plot(shown, args.out / "learning_curves.png", prefixes)
     summary = "" if args.baselines_only else f"## Headline: IQM [95 % CI], verdict against the reference\n\n" \
         f"{headline(results)}\n## Distance to 'better'\n\n{GAPS_NOTE}\n\n{gaps(results)}\n## All rows\n\n"
     (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{summary}{table}\nEvaluation time "

@@ -123,10 +123,10 @@ def plot(record, path, prefixes=("runs/final/",)):
     plt.close(fig)
 
 
-def training_times(record, prefix="runs/final/"):
-    """Markdown table of the steps and wall-clock of the finished runs under `prefix`."""
+def training_times(record, prefixes=("runs/final/",)):
+    """Markdown table of the steps and wall-clock of the finished runs under `prefixes`."""
     lines = ["| algorithm | task | seed | steps | wall-clock (min) |", "|---|---|---:|---:|---:|"]
-    for env_id, entries in sorted(runs_under(record, (prefix,)).items()):
+    for env_id, entries in sorted(runs_under(record, prefixes).items()):
         for _, entry in sorted(entries, key=lambda e: (ALGOS.index(e[1]["algo"]), e[1]["seed"])):
             if (done := trained(entry)) is not None:
                 lines.append(f"| {entry['algo'].upper()} | {task_for(env_id).short_name()} | {entry['seed']} | "

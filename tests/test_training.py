@@ -207,12 +207,18 @@ def test_quick_benchmark_runs_end_to_end(tmp_path):
                for e in record.values())
     assert "| SAC | landingzone | 0 | 600 |" in (tmp_path / "benchmark.md").read_text()
     assert benchmark.gaps(data) in (tmp_path / "benchmark.md").read_text()
-    # an update of the analytic rows re-evaluates them identically, keeps the learned rows and the figure
+    assert [Path(run).name for run in data["Parafoil9DOF-LandingZone-v0|nominal"]["rl"]["sac"]["runs"]] == \
+        ["sac_landingzone_seed0"]
+    # an update of the analytic rows re-evaluates them identically, keeps the learned rows and the trajectory
+    # figure, and draws the training runs behind the stored learned rows again
     (tmp_path / "benchmark_trajectories.png").unlink()
+    (tmp_path / "learning_curves.png").unlink()
     benchmark.main(["--baselines-only", "--update", "--out", str(tmp_path), "--env", "Parafoil9DOF-LandingZone-v0",
                     "--conditions", "nominal", "--episodes", "4"])
     assert benchmark.close(json.loads((tmp_path / "benchmark.json").read_text()), data, rtol=0.0)
     assert not (tmp_path / "benchmark_trajectories.png").exists()
+    assert (tmp_path / "learning_curves.png").exists()
+    assert "| SAC | landingzone | 0 | 600 |" in (tmp_path / "benchmark.md").read_text()
 
 
 def test_the_benchmark_in_two_processes_gives_the_rows_of_one():
