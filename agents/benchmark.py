@@ -238,22 +238,55 @@ def evaluate_block(env_id, condition, models, n_episodes, base_seed, frame_skip)
     iqm, lo, hi = iqm_ci([ref])
     entry["reference"] = {"name": reference_name(env_id), "iqm": iqm, "ci95": [lo, hi]}
     for algo, found in models.items():
-        per_seed, wins, files = [], [], {}
         for label, model, norm in found:
-            files[label] = Path(model).name
-            rows = evaluate(env_id, controller_for(algo, env_id, model, norm), condition, n_episodes,
-                            base_seed, frame_skip)
-            entry["controllers"][label] = rows
-            s = score(rows, PRIMARY[task], task)
-            per_seed.append(s)
-            wins.append(np.mean(s < ref))
-        if per_seed:
-            iqm, lo, hi = iqm_ci(per_seed)
-            pooled_rows = [r for lab, rows in entry["controllers"].items() if algo_of(lab) == algo for r in rows]
-            entry["rl"][algo] = {"iqm": iqm, "ci95": [lo, hi], "p_beats_reference": float(np.mean(wins)),
-                                 "seeds": len(per_seed), "pooled": table_row(algo, pooled_rows, task)[1],
-                                 "checkpoints": files}
+            entry["controllers"][label] = evaluate(env_id, controller_for(algo, env_id, model, norm), condition,
+                                                   n_episodes, base_seed, frame_skip)
+        if found:
+            entry["rl"][algo] = learner_summary(algo, entry["controllers"], ref, task,
+                                                {label: Path(model).name for label, model, _ in found})
     return entry
+
+
+def learner_summary(algo, controllers, reference_scores, task, checkpoints):
+    """The `rl` entry of `algo` from its seeds' rows among `controllers` ({label: rows}): IQM of the pooled
+    primary scores with its interval, the mean over seeds of the fraction of scenarios it beats the reference's
+    `reference_scores` on, the pooled table row, and each seed's `checkpoints` file."""
+    labels = [label for label in controllers if algo_of(label) == algo]
+    per_seed = [score(controllers[label], PRIMARY[task], task) for label in labels]
+    iqm, lo, hi = iqm_ci(per_seed)
+    pooled_rows = [row for label in labels for row in controllers[label]]
+    return {"iqm": iqm, "ci95": [lo, hi], "p_beats_reference": float(np.mean([np.mean(s < reference_scores)
+                                                                              for s in per_seed])),
+            "seeds": len(per_seed), "pooled": table_row(algo, pooled_rows, task)[1], "checkpoints": checkpoints}
+
+
+def pool_seeds(stored, algo):
+    """One benchmark result from several (`stored`: results on the same scenarios, their analytic reference
+    equal by `close`) with the seeds of `algo` from all of them pooled: each (task, condition) where every
+    result has `algo`, the first's analytic rows, every seed's rows (a seed label in two results is an error)
+    and their `learner_summary`."""
+    pooled = {}
+    for key, entry in stored[0].items():
+        if not all(algo in other.get(key, {}).get("rl", {}) for other in stored):
+            continue
+        controllers = {name: rows for name, rows in entry["controllers"].items() if algo_of(name) is None}
+        checkpoints, runs = {}, []
+        for other in stored:
+            if not close(other[key]["reference"], entry["reference"]):
+                raise ValueError(f"{key}: the results were scored against different references")
+            for name, rows in other[key]["controllers"].items():
+                if algo_of(name) == algo:
+                    if name in controllers:
+                        raise ValueError(f"{key}: {name} is in more than one of the results")
+                    controllers[name] = rows
+            checkpoints.update(other[key]["rl"][algo]["checkpoints"])
+            runs += other[key]["rl"][algo].get("runs", [])
+        task = task_for(key.split("|")[0]).name
+        ref = score(controllers[entry["reference"]["name"]], PRIMARY[task], task)
+        rl = learner_summary(algo, controllers, ref, task, checkpoints)
+        pooled[key] = {"controllers": controllers, "rl": {algo: {**rl, "runs": runs} if runs else rl},
+                       "reference": entry["reference"]}
+    return pooled
 
 
 def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_skip=FRAME_SKIP, base_seed=BASE_SEED,
@@ -377,6 +410,12 @@ def headline(results):
         lines.append(f"| {task_for(env_id).short_name()} | {condition} | {PRIMARY[task]} | {ref['name']}: "
                      + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
+
+
+def report_head(results):
+    """`benchmark.md`'s sections above its full tables: the headline and each learner's distance to 'better'."""
+    return f"## Headline: IQM [95 % CI], verdict against the reference\n\n{headline(results)}\n" \
+        f"## Distance to 'better'\n\n{GAPS_NOTE}\n\n{gaps(results)}\n## All rows\n\n"
 
 
 def close(a, b, rtol=1e-6):
@@ -545,6 +584,7 @@ def main(argv=None):
         note = f" (updated: {', '.join(args.algos)} on {', '.join(args.env)}; trajectory figure not redrawn)"
     (args.out / "benchmark.json").write_text(json.dumps(results, indent=1, default=float))
     table = markdown(results, args.episodes, args.base_seed)
+    summary = "" if args.baselines_only else report_head(results)
     times = ""
     if runs := training_runs(results):   # none: analytic or pretrained rows only, no learning curves to draw
         present = [run for run in runs if Path(run, "progress.csv").exists()]
@@ -553,8 +593,6 @@ def main(argv=None):
         prefixes = tuple(dict.fromkeys(f"{Path(run).parent}/" for run in shown))
         times = "\n## Training runs\n\n" + run_record.training_times(shown, prefixes)
         run_record.plot(shown, args.out / "learning_curves.png", prefixes)
-    summary = "" if args.baselines_only else f"## Headline: IQM [95 % CI], verdict against the reference\n\n" \
-        f"{headline(results)}\n## Distance to 'better'\n\n{GAPS_NOTE}\n\n{gaps(results)}\n## All rows\n\n"
     (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{summary}{table}\nEvaluation time "
                                            f"{time.time() - started:.0f} s{note}.\n" + times)
     if not args.update:          # the figure shows every task and algorithm; an update evaluates some

@@ -1,5 +1,6 @@
 """Training and the benchmark on tiny budgets (no timing, no learning claims)."""
 
+import copy
 import csv
 import json
 import math
@@ -307,6 +308,35 @@ def test_an_update_replaces_only_the_evaluated_algorithms_rows():
     update["task|nominal"]["controllers"]["guidance"] = [{"miss_m": 1.001}]
     with pytest.raises(ValueError, match="guidance"):
         benchmark.merge(stored, update, ["sac"])
+
+
+def test_a_learners_summary_is_its_seeds_rows_recomputed_and_seeds_of_two_results_pool():
+    """The committed heading `strong` rows' `rl` entries are `learner_summary` of their own rows to the last
+    digit; `pool_seeds` of two results is the summary of all their seeds, and refuses a seed in both or another
+    reference."""
+    stored = json.loads((Path(__file__).parent.parent / "docs" / "benchmark.json").read_text())
+    strong = {"Parafoil9DOF-Heading-v0|strong": stored["Parafoil9DOF-Heading-v0|strong"]}
+    entry = strong["Parafoil9DOF-Heading-v0|strong"]
+    ref = benchmark.score(entry["controllers"][entry["reference"]["name"]], "heading_excess_deg", "heading")
+    for algo, rl in entry["rl"].items():
+        summary = benchmark.learner_summary(algo, entry["controllers"], ref, "heading", rl["checkpoints"])
+        assert benchmark.close(summary, {k: v for k, v in rl.items() if k != "runs"}, rtol=0.0)
+    later = copy.deepcopy(strong)
+    entry = later["Parafoil9DOF-Heading-v0|strong"]
+    entry["controllers"] = {re.sub(r"^ppo-seed(\d)$", lambda m: f"ppo-seed{int(m[1]) + 5}", name): rows
+                            for name, rows in entry["controllers"].items()}
+    entry["rl"]["ppo"]["checkpoints"] = {f"ppo-seed{k + 5}": "final_model.zip" for k in range(5)}
+    pooled = benchmark.pool_seeds([strong, later], "ppo")["Parafoil9DOF-Heading-v0|strong"]
+    per_seed = [benchmark.score(rows, "heading_excess_deg", "heading") for name, rows in entry["controllers"].items()
+                if name.startswith("ppo-seed")]
+    assert pooled["rl"]["ppo"]["seeds"] == 10 and set(pooled["rl"]) == {"ppo"}
+    assert pooled["rl"]["ppo"]["iqm"] == benchmark.iqm_ci(per_seed + per_seed)[0]
+    assert len(pooled["rl"]["ppo"]["runs"]) == 10 and "sac-seed0" not in pooled["controllers"]
+    with pytest.raises(ValueError, match="ppo-seed0 is in more than one"):
+        benchmark.pool_seeds([strong, strong], "ppo")
+    entry["reference"] = {**entry["reference"], "iqm": entry["reference"]["iqm"] + 0.1}
+    with pytest.raises(ValueError, match="different references"):
+        benchmark.pool_seeds([strong, later], "ppo")
 
 
 def test_the_distance_to_better_is_below_zero_exactly_where_the_verdict_is_better():
