@@ -300,12 +300,13 @@ def benchmark(env_ids, conditions, n_episodes, runs, seeds, pretrained, frame_sk
         models = {} if baselines_only else {
             algo: find_models(runs, algo, env_id, seeds, pretrained, checkpoint, n_validation) for algo in algos}
         blocks += [(env_id, condition, models, n_episodes, base_seed, frame_skip) for condition in conditions]
-    entries = in_processes(evaluate_block, blocks, workers)
-    results = {f"{block[0]}|{block[1]}": entry for block, entry in zip(blocks, entries, strict=True)}
-    if not pretrained:           # the training runs behind each learned row: its curves and times
-        for (_, _, models, *_), entry in zip(blocks, entries, strict=True):
+    results = {}
+    for (env_id, condition, models, *_), entry in zip(blocks, in_processes(evaluate_block, blocks, workers),
+                                                      strict=True):
+        if not pretrained:       # the training runs behind each learned row: its curves and times
             for algo, rl in entry["rl"].items():
                 rl["runs"] = [str(Path(model).parent) for _, model, _ in models[algo]]
+        results[f"{env_id}|{condition}"] = entry
     return results
 
 
