@@ -24,7 +24,7 @@ def sensitivity(controller, obs, noise=0.1):
 @pytest.mark.parametrize("backend", ["sbx", "sb3"])
 def test_the_smoothness_term_makes_the_actor_less_sensitive_to_its_observation(tmp_path, backend):
     agents = {}
-    # 500 steps (800 gradient steps) at weight 100: smooth / plain 1e-4 (SB3), 0.12 (SBX); weight 10 needed
+    # 500 steps (800 gradient steps) at weight 100: smooth / plain 6e-5 (SB3), 0.12 (SBX); weight 10 needed
     # 1000 steps (1800 gradient steps), about twice the time; at 300 steps SBX's ratio was 0.54
     for name, extra in (("plain", {}), ("smooth", {"actor_smoothness": {"weight": 100.0, "noise": 0.1}})):
         run = train("sac", HEADING, timesteps=500, n_envs=2, seed=0, output=tmp_path / name, progress_bar=False,
