@@ -6,8 +6,9 @@
 
 Every controller meets the same scenario seeds (paired comparisons). For RL the
 interquartile mean (IQM) over all training-seed x scenario scores is given with a
-95% stratified-bootstrap interval, and the probability that RL beats the task's
-analytic baseline on a paired scenario.
+95% stratified-bootstrap interval, the IQM's paired difference to the task's analytic baseline
+(its interval drawn over the shared scenarios), and the probability that RL beats the baseline on a
+paired scenario.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from scipy.stats import trim_mean
+from scipy.stats import bootstrap, trim_mean
 
 from agents import run_record
 from agents.evaluation import (
@@ -209,6 +210,27 @@ def iqm_ci(per_seed, n_boot=2000, seed=0):
     return float(trim_mean(pooled, 0.25)), float(np.percentile(boots, 2.5)), float(np.percentile(boots, 97.5))
 
 
+def paired_difference(per_seed, reference_scores, n_boot=2000, seed=0):
+    """The learner's IQM over its pooled seed x scenario scores minus the reference's IQM, with a 95 %
+    percentile-bootstrap interval that draws the scenarios, the same draw for every seed and for the
+    reference (the rows are paired: the same scenario seeds), so what makes a scenario hard for both
+    cancels. Entirely below 0: the learner is better on these scenarios."""
+    scores = np.stack(per_seed)
+    if scores.shape[1:] != np.shape(reference_scores):
+        raise ValueError(f"paired scores need one row of {np.size(reference_scores)} scenarios per seed, "
+                         f"got {scores.shape}")
+
+    def difference(scenarios, axis=-1):           # scenarios: (..., n) indices, one draw per leading index
+        learner = np.moveaxis(scores[:, scenarios], 0, -2)
+        return trim_mean(learner.reshape(*scenarios.shape[:-1], -1), 0.25, axis=-1) \
+            - trim_mean(reference_scores[scenarios], 0.25, axis=-1)
+
+    everyone = np.arange(scores.shape[1])
+    interval = bootstrap((everyone,), difference, vectorized=True, n_resamples=n_boot, method="percentile",
+                         rng=seed).confidence_interval
+    return float(difference(everyone)), float(interval.low), float(interval.high)
+
+
 def landing_extras(rows):
     miss = np.array([r["miss_m"] for r in rows])
     return {"cep50_m": float(np.percentile(miss, 50)), "cep90_m": float(np.percentile(miss, 90))}
@@ -249,14 +271,16 @@ def evaluate_block(env_id, condition, models, n_episodes, base_seed, frame_skip)
 
 def learner_summary(algo, controllers, reference_scores, task, checkpoints):
     """The `rl` entry of `algo` from its seeds' rows among `controllers` ({label: rows}): IQM of the pooled
-    primary scores with its interval, the mean over seeds of the fraction of scenarios it beats the reference's
-    `reference_scores` on, the pooled table row, and each seed's `checkpoints` file."""
+    primary scores with its interval, its `paired_difference` to the reference's `reference_scores`, the mean
+    over seeds of the fraction of scenarios it beats them on, the pooled table row, and each seed's
+    `checkpoints` file."""
     labels = [label for label in controllers if algo_of(label) == algo]
     per_seed = [score(controllers[label], PRIMARY[task], task) for label in labels]
     iqm, lo, hi = iqm_ci(per_seed)
+    difference, d_lo, d_hi = paired_difference(per_seed, reference_scores)
     pooled_rows = [row for label in labels for row in controllers[label]]
-    return {"iqm": iqm, "ci95": [lo, hi], "p_beats_reference": float(np.mean([np.mean(s < reference_scores)
-                                                                              for s in per_seed])),
+    return {"iqm": iqm, "ci95": [lo, hi], "paired": {"difference": difference, "ci95": [d_lo, d_hi]},
+            "p_beats_reference": float(np.mean([np.mean(s < reference_scores) for s in per_seed])),
             "seeds": len(per_seed), "pooled": table_row(algo, pooled_rows, task)[1], "checkpoints": checkpoints}
 
 
@@ -367,6 +391,13 @@ def verdict(rl, reference):
     return "within 5 %" if abs(rl["iqm"] - reference["iqm"]) <= 0.05 * abs(reference["iqm"]) else "tie"
 
 
+def paired_verdict(rl):
+    """'better' / 'worse' where the interval of the paired difference (`paired_difference`) excludes 0,
+    else 'tie'."""
+    lo, hi = rl["paired"]["ci95"]
+    return "better" if hi < 0 else "worse" if lo > 0 else "tie"
+
+
 def algos_in(results):
     """The algorithms with rows in `results`, in ALGOS's order."""
     return [a for a in ALGOS if any(a in e["rl"] for e in results.values())]
@@ -382,6 +413,28 @@ def gaps(results):
         task = task_for(env_id)
         cells = ["-" if (rl := entry["rl"].get(a)) is None else f"{gap_to_better(rl, entry['reference']):+.3g}"
                  for a in algos]
+        lines.append(f"| {task.short_name()} | {condition} | {PRIMARY[task.name]} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+PAIRED_NOTE = ("Each learner's IQM minus the reference's on the same scenarios, with a 95 % interval that "
+               "draws the scenarios together for the learner's seeds and the reference (the rows are paired), "
+               "and its verdict: better or worse where the interval excludes 0. The headline's verdict compares "
+               "the two IQMs' own intervals, as the goal is written, and ignores the pairing.")
+
+
+def paired_differences(results):
+    """One line per task and condition: each algorithm's paired difference to the reference, its interval
+    and `paired_verdict`."""
+    algos = algos_in(results)
+    lines = ["| task | condition | score | " + " | ".join(algo_label(a) for a in algos) + " |",
+             "|---|---|---|" + "---|" * len(algos)]
+    for key, entry in results.items():
+        env_id, condition = key.split("|")
+        task = task_for(env_id)
+        cells = ["-" if (rl := entry["rl"].get(a)) is None else
+                 f"{rl['paired']['difference']:+.3g} [{rl['paired']['ci95'][0]:+.3g}, "
+                 f"{rl['paired']['ci95'][1]:+.3g}]: {paired_verdict(rl)}" for a in algos]
         lines.append(f"| {task.short_name()} | {condition} | {PRIMARY[task.name]} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -414,9 +467,11 @@ def headline(results):
 
 
 def report_head(results):
-    """`benchmark.md`'s sections above its full tables: the headline and each learner's distance to 'better'."""
+    """`benchmark.md`'s sections above its full tables: the headline, each learner's distance to 'better'
+    and its paired difference to the reference."""
     return f"## Headline: IQM [95 % CI], verdict against the reference\n\n{headline(results)}\n" \
-        f"## Distance to 'better'\n\n{GAPS_NOTE}\n\n{gaps(results)}\n## All rows\n\n"
+        f"## Distance to 'better'\n\n{GAPS_NOTE}\n\n{gaps(results)}\n" \
+        f"## Paired difference to the reference\n\n{PAIRED_NOTE}\n\n{paired_differences(results)}\n## All rows\n\n"
 
 
 def close(a, b, rtol=1e-6):
@@ -606,6 +661,7 @@ def main(argv=None):
     if not args.baselines_only:
         print(headline(results))
         print(gaps(results))
+        print(paired_differences(results))
     return results
 
 

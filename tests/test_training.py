@@ -208,6 +208,7 @@ def test_quick_benchmark_runs_end_to_end(tmp_path):
                for e in record.values())
     assert "| SAC | landingzone | 0 | 600 |" in (tmp_path / "benchmark.md").read_text()
     assert benchmark.gaps(data) in (tmp_path / "benchmark.md").read_text()
+    assert benchmark.paired_differences(data) in (tmp_path / "benchmark.md").read_text()
     assert [Path(run).name for run in data["Parafoil9DOF-LandingZone-v0|nominal"]["rl"]["sac"]["runs"]] == \
         ["sac_landingzone_seed0"]
     # an update of the analytic rows re-evaluates them identically, keeps the learned rows and the trajectory
@@ -350,6 +351,33 @@ def test_the_distance_to_better_is_below_zero_exactly_where_the_verdict_is_bette
     header, _, row = benchmark.gaps(results).splitlines()
     assert header == "| task | condition | score | PPO | SAC | PPO residual | PPO yaw-rate |"
     assert row == "| heading | strong | heading_excess_deg | -0.01 | +0.3 | +0.15 | +0 |"
+
+
+def test_the_paired_difference_resolves_what_the_scenarios_hide_from_two_intervals():
+    """A learner 0.1 better than the reference on every one of 50 scenarios whose difficulty spreads over 0-10:
+    the two IQMs' intervals overlap (the headline's 'within 5 %'), the paired interval lies below 0 ('better');
+    the reference as its own one seed differs by exactly 0, and a constant shift of +1 by exactly +1 ('worse')."""
+    rng = np.random.default_rng(7)
+    reference = rng.uniform(0.0, 10.0, 50)
+    per_seed = [reference - 0.1 + rng.normal(0.0, 0.01, 50) for _ in range(5)]
+    iqm, lo, hi = benchmark.iqm_ci(per_seed)
+    ref_iqm, ref_lo, ref_hi = benchmark.iqm_ci([reference])
+    rl = {"iqm": iqm, "ci95": [lo, hi]}
+    assert benchmark.verdict(rl, {"iqm": ref_iqm, "ci95": [ref_lo, ref_hi]}) == "within 5 %"
+    difference, d_lo, d_hi = benchmark.paired_difference(per_seed, reference)
+    # within about 0.02 of -0.1: the pooled seeds' trimmed quarter does not cut at the same scenario as the reference's
+    assert -0.13 < d_lo < difference < d_hi < -0.07 and d_hi - d_lo < 0.05 * (hi - lo)
+    assert benchmark.paired_verdict({"paired": {"difference": difference, "ci95": [d_lo, d_hi]}}) == "better"
+    assert benchmark.paired_difference([reference], reference) == (0.0, 0.0, 0.0)
+    shifted = benchmark.paired_difference([reference + 1.0], reference)
+    assert np.allclose(shifted, 1.0, atol=1e-12)
+    assert benchmark.paired_verdict({"paired": {"difference": shifted[0], "ci95": list(shifted[1:])}}) == "worse"
+    with pytest.raises(ValueError, match="one row of 50 scenarios per seed"):
+        benchmark.paired_difference([reference[:49]], reference)
+    results = {"Parafoil9DOF-Heading-v0|strong": {"rl": {"ppo": {"paired": {"difference": -0.35,
+                                                                            "ci95": [-0.573, 0.0262]}}}}}
+    assert benchmark.paired_differences(results).splitlines()[-1] == \
+        "| heading | strong | heading_excess_deg | -0.35 [-0.573, +0.0262]: tie |"
 
 
 def test_enjoy_renders_a_rollout(tmp_path):
