@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from scipy.stats import bootstrap, trim_mean
+from scipy.stats import trim_mean
 
 from agents import run_record
 from agents.evaluation import (
@@ -220,15 +220,14 @@ def paired_difference(per_seed, reference_scores, n_boot=2000, seed=0):
         raise ValueError(f"paired scores need one row of {np.size(reference_scores)} scenarios per seed, "
                          f"got {scores.shape}")
 
-    def difference(scenarios, axis=-1):           # scenarios: (..., n) indices, one draw per leading index
+    def difference(scenarios):                    # scenarios: (..., n) indices, one draw per leading index
         learner = np.moveaxis(scores[:, scenarios], 0, -2)
         return trim_mean(learner.reshape(*scenarios.shape[:-1], -1), 0.25, axis=-1) \
             - trim_mean(reference_scores[scenarios], 0.25, axis=-1)
 
-    everyone = np.arange(scores.shape[1])
-    interval = bootstrap((everyone,), difference, vectorized=True, n_resamples=n_boot, method="percentile",
-                         rng=seed).confidence_interval
-    return float(difference(everyone)), float(interval.low), float(interval.high)
+    n = scores.shape[1]
+    boots = difference(np.random.default_rng(seed).integers(0, n, (n_boot, n)))   # one scenario holds too
+    return float(difference(np.arange(n))), float(np.percentile(boots, 2.5)), float(np.percentile(boots, 97.5))
 
 
 def landing_extras(rows):

@@ -372,6 +372,7 @@ def test_the_paired_difference_resolves_what_the_scenarios_hide_from_two_interva
     shifted = benchmark.paired_difference([reference + 1.0], reference)
     assert np.allclose(shifted, 1.0, atol=1e-12)
     assert benchmark.paired_verdict({"paired": {"difference": shifted[0], "ci95": list(shifted[1:])}}) == "worse"
+    assert benchmark.paired_difference([reference[:1] + 1.0], reference[:1]) == (1.0, 1.0, 1.0)  # one scenario
     with pytest.raises(ValueError, match="one row of 50 scenarios per seed"):
         benchmark.paired_difference([reference[:49]], reference)
     results = {"Parafoil9DOF-Heading-v0|strong": {"rl": {"ppo": {"paired": {"difference": -0.35,
