@@ -556,6 +556,40 @@ def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_S
     plt.close(fig)
 
 
+def paired_figure(results, path):
+    """`paired_differences` as a picture: one panel per task, each learner's paired difference to the reference
+    with its 95 % interval per condition; left of 0 is better."""
+    import matplotlib.pyplot as plt
+
+    tasks = list(dict.fromkeys(key.split("|")[0] for key in results))
+    algos = algos_in(results)
+    fig, axes = plt.subplots(1, len(tasks), figsize=(4.5 * len(tasks), 4), squeeze=False)
+    for ax, env_id in zip(axes[0], tasks, strict=True):
+        task = task_for(env_id)
+        conditions = [key.split("|")[1] for key in results if key.startswith(f"{env_id}|")]
+        for k, algo in enumerate(algos):
+            found = [(c, rl["paired"]) for c in conditions
+                     if (rl := results[f"{env_id}|{c}"]["rl"].get(algo)) is not None]
+            if not found:
+                continue
+            y = np.array([conditions.index(c) for c, _ in found]) + (k - (len(algos) - 1) / 2) * 0.8 / len(algos)
+            d = np.array([p["difference"] for _, p in found])
+            lo, hi = np.array([p["ci95"] for _, p in found]).T
+            ax.errorbar(d, y, xerr=[d - lo, hi - d], fmt="o", ms=4, capsize=2, label=algo_label(algo))
+        ax.axvline(0.0, color="k", lw=0.8)
+        ax.set_yticks(range(len(conditions)), conditions)
+        ax.invert_yaxis()
+        ax.set_xlabel(f"{PRIMARY[task.name]}, learner - {results[f'{env_id}|{conditions[0]}']['reference']['name']}")
+        ax.set_title(task.short_name())
+        ax.grid(alpha=0.3)
+    axes[0][0].legend(fontsize=7)
+    fig.suptitle("IQM minus the reference's on the same scenarios\n95 % interval over the scenarios; left of 0: "
+                 "better", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
 def export_pretrained(env_ids, runs, seeds, n_validation, algos=ALGOS, checkpoint="validation"):
     """Copy the training seed with the best `validation_score` per task and algorithm to
     agents/pretrained/, with its config (<name>.yml) and why (<name>.txt)."""
@@ -650,6 +684,8 @@ def main(argv=None):
         run_record.plot(shown, args.out / "learning_curves.png", prefixes)
     (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{summary}{table}\nEvaluation time "
                                            f"{time.time() - started:.0f} s{note}.\n" + times)
+    if not args.baselines_only:
+        paired_figure(results, args.out / "paired_differences.png")
     if not args.update:          # the figure shows every task and algorithm; an update evaluates some
         trajectory_figure(args.env, args.runs, args.seeds, args.pretrained, args.out / "benchmark_trajectories.png",
                           base_seed=args.base_seed, baselines_only=args.baselines_only, checkpoint=args.checkpoint,

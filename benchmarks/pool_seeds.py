@@ -5,15 +5,18 @@
 
 Each input is an `agents.benchmark` output (`benchmark.json`) of the same scenarios (`--base-seed`) whose
 analytic reference agrees (`agents.benchmark.close`); every seed of `--algo` must come from one input. Writes
-`benchmark.json` and `benchmark.md` (headline, distance to 'better', every row) of the pooled seeds: the
-verdicts of more seeds than one benchmark run trained, without evaluating them again.
+`benchmark.json`, `benchmark.md` (headline, distance to 'better', paired differences, every row) and
+`paired_differences.png` of the pooled seeds: the verdicts of more seeds than one benchmark run trained,
+without evaluating them again.
 """
 
 import argparse
 import json
 from pathlib import Path
 
-from agents.benchmark import BASE_SEED, markdown, pool_seeds, report_head
+import matplotlib
+
+from agents.benchmark import BASE_SEED, markdown, paired_figure, pool_seeds, report_head
 
 
 def main(argv=None):
@@ -34,6 +37,8 @@ def main(argv=None):
     (args.out / "benchmark.md").write_text(f"# Benchmark, {args.algo} seeds pooled\n\nFrom {sources} "
                                            f"(`benchmarks/pool_seeds.py`).\n\n{report_head(pooled)}"
                                            f"{markdown(pooled, n_episodes, args.base_seed)}")
+    matplotlib.use("Agg")
+    paired_figure(pooled, args.out / "paired_differences.png")
     print(report_head(pooled))
 
 

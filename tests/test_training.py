@@ -200,7 +200,7 @@ def test_quick_benchmark_runs_end_to_end(tmp_path):
     data = json.loads((tmp_path / "benchmark.json").read_text())
     miss = [r["miss_m"] for r in data["Parafoil9DOF-LandingZone-v0|nominal"]["controllers"]["random"]]
     assert len(miss) == 4 and np.isfinite(miss).all()
-    assert (tmp_path / "benchmark.md").exists() and (tmp_path / "learning_curves.png").exists()
+    assert all((tmp_path / name).exists() for name in ("benchmark.md", "learning_curves.png", "paired_differences.png"))
     record = json.loads((tmp_path / "training_runs.json").read_text())
     assert sorted((e["algo"], e["timesteps"]) for e in record.values()) == \
         [("ppo", 4096), ("ppo_residual", 4096), ("ppo_yawrate", 4096), ("sac", 600)]
