@@ -402,18 +402,23 @@ def algos_in(results):
     return [a for a in ALGOS if any(a in e["rl"] for e in results.values())]
 
 
-def gaps(results):
-    """One line per task and condition: each algorithm's `gap_to_better`, in the primary score's unit."""
+def learner_table(results, cell, align="---:"):
+    """One line per task and condition, one column per algorithm: `cell(rl, entry)` of each algorithm's `rl`
+    entry ('-' where it has none)."""
     algos = algos_in(results)
     lines = ["| task | condition | score | " + " | ".join(algo_label(a) for a in algos) + " |",
-             "|---|---|---|" + "---:|" * len(algos)]
+             "|---|---|---|" + f"{align}|" * len(algos)]
     for key, entry in results.items():
         env_id, condition = key.split("|")
         task = task_for(env_id)
-        cells = ["-" if (rl := entry["rl"].get(a)) is None else f"{gap_to_better(rl, entry['reference']):+.3g}"
-                 for a in algos]
+        cells = ["-" if (rl := entry["rl"].get(a)) is None else cell(rl, entry) for a in algos]
         lines.append(f"| {task.short_name()} | {condition} | {PRIMARY[task.name]} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
+
+
+def gaps(results):
+    """Each algorithm's `gap_to_better` per task and condition, in the primary score's unit."""
+    return learner_table(results, lambda rl, entry: f"{gap_to_better(rl, entry['reference']):+.3g}")
 
 
 PAIRED_NOTE = ("Each learner's IQM minus the reference's on the same scenarios, with a 95 % interval that "
@@ -423,19 +428,13 @@ PAIRED_NOTE = ("Each learner's IQM minus the reference's on the same scenarios, 
 
 
 def paired_differences(results):
-    """One line per task and condition: each algorithm's paired difference to the reference, its interval
-    and `paired_verdict`."""
-    algos = algos_in(results)
-    lines = ["| task | condition | score | " + " | ".join(algo_label(a) for a in algos) + " |",
-             "|---|---|---|" + "---|" * len(algos)]
-    for key, entry in results.items():
-        env_id, condition = key.split("|")
-        task = task_for(env_id)
-        cells = ["-" if (rl := entry["rl"].get(a)) is None else
-                 f"{rl['paired']['difference']:+.3g} [{rl['paired']['ci95'][0]:+.3g}, "
-                 f"{rl['paired']['ci95'][1]:+.3g}]: {paired_verdict(rl)}" for a in algos]
-        lines.append(f"| {task.short_name()} | {condition} | {PRIMARY[task.name]} | " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
+    """Each algorithm's paired difference to the reference per task and condition, its interval and
+    `paired_verdict`."""
+    def cell(rl, _):
+        d, (lo, hi) = rl["paired"]["difference"], rl["paired"]["ci95"]
+        return f"{d:+.3g} [{lo:+.3g}, {hi:+.3g}]: {paired_verdict(rl)}"
+
+    return learner_table(results, cell, align="---")
 
 
 def headline(results):
