@@ -574,14 +574,16 @@ def paired_figure(results, path):
             y = np.array([conditions.index(c) for c, _ in found]) + (k - (len(algos) - 1) / 2) * 0.8 / len(algos)
             d = np.array([p["difference"] for _, p in found])
             lo, hi = np.array([p["ci95"] for _, p in found]).T
-            ax.errorbar(d, y, xerr=[d - lo, hi - d], fmt="o", ms=4, capsize=2, label=algo_label(algo))
+            ax.errorbar(d, y, xerr=[d - lo, hi - d], fmt="o", ms=4, capsize=2, color=f"C{k}", label=algo_label(algo))
         ax.axvline(0.0, color="k", lw=0.8)
         ax.set_yticks(range(len(conditions)), conditions)
         ax.invert_yaxis()
         ax.set_xlabel(f"{PRIMARY[task.name]}, learner - {results[f'{env_id}|{conditions[0]}']['reference']['name']}")
         ax.set_title(task.short_name())
         ax.grid(alpha=0.3)
-    axes[0][0].legend(fontsize=7)
+    shown = {label: handle for ax in axes[0] for handle, label in zip(*ax.get_legend_handles_labels(), strict=True)}
+    if shown:                                     # every learner once (one colour each in every panel)
+        axes[0][0].legend(shown.values(), shown.keys(), fontsize=7)
     fig.suptitle("IQM minus the reference's on the same scenarios\n95 % interval over the scenarios; left of 0: "
                  "better", fontsize=9)
     fig.tight_layout()
