@@ -7,35 +7,41 @@ hyperparameters:
   ent_coef: 0.0
   env_kwargs:
     air_data: estimated
-    domain_randomization:
-      drag_scale:
-      - 0.95
-      - 1.1
-      lift_scale:
-      - 0.95
-      - 1.05
-      payload_mass:
-      - 110.0
-      - 160.0
-      rigging_deg:
+    condition_mix:
+    - {}
+    - turbulence_w20: 7.7
+      wind_speed:
+      - 0.0
+      - 5.0
+    - turbulence_w20: 15.4
+      wind_speed:
+      - 0.0
       - 8.0
-      - 10.0
+    - domain_randomization:
+        drag_scale:
+        - 0.95
+        - 1.1
+        lift_scale:
+        - 0.95
+        - 1.05
+        payload_mass:
+        - 110.0
+        - 160.0
+        rigging_deg:
+        - 8.0
+        - 10.0
     frame_skip: 5
-    turbulence_w20:
-    - 0.0
-    - 15.4
-    wind_speed:
-    - 0.0
-    - 8.0
+    reward_weights:
+      precision: 2.0
   eval_freq: 100000
   gae_lambda: 0.95
   gamma: 0.98
-  learning_rate: 0.0003
+  learning_rate: lin_3.0e-4
   n_envs: 64
   n_epochs: 5
   n_eval_episodes: 16
   n_steps: 128
-  n_timesteps: 500000
+  n_timesteps: 1500000
   normalize:
     norm_obs: true
     norm_reward: true
@@ -43,10 +49,10 @@ hyperparameters:
   policy_kwargs:
     log_std_init: -1.5
     net_arch:
-    - 64
-    - 64
-  residual_scale: 0.3
-  train_on: benchmark
+    - 128
+    - 128
+  residual_scale: 1.0
+  train_on: conditions
 n_envs: 64
-seed: 0
-timesteps: 500000
+seed: 4
+timesteps: 1500000
