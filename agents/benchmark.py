@@ -555,32 +555,42 @@ def trajectory_figure(env_ids, runs, seeds, pretrained, path, frame_skip=FRAME_S
     plt.close(fig)
 
 
+def interval_panel(ax, categories, series, colors=None):
+    """Horizontal 95 % intervals on `ax`, one row per category and one offset marker per series
+    ({label: (row indices into `categories`, values, lows, highs)}), a line at 0; `colors` ({label: colour})
+    keeps a series' colour across panels."""
+    for k, (label, (rows, values, lows, highs)) in enumerate(series.items()):
+        values, lows, highs = (np.asarray(a, dtype=float) for a in (values, lows, highs))
+        y = np.asarray(rows) + (k - (len(series) - 1) / 2) * 0.8 / len(series)
+        ax.errorbar(values, y, xerr=[values - lows, highs - values], fmt="o", ms=4, capsize=2,
+                    color=(colors or {}).get(label, f"C{k}"), label=label)
+    ax.axvline(0.0, color="k", lw=0.8)
+    ax.set_yticks(range(len(categories)), categories)
+    ax.invert_yaxis()
+    ax.grid(alpha=0.3)
+
+
 def paired_figure(results, path):
     """`paired_differences` as a picture: one panel per task, each learner's paired difference to the reference
     with its 95 % interval per condition; left of 0 is better."""
     import matplotlib.pyplot as plt
 
     tasks = list(dict.fromkeys(key.split("|")[0] for key in results))
-    algos = algos_in(results)
+    colors = {algo_label(a): f"C{k}" for k, a in enumerate(algos_in(results))}
     fig, axes = plt.subplots(1, len(tasks), figsize=(4.5 * len(tasks), 4), squeeze=False)
     for ax, env_id in zip(axes[0], tasks, strict=True):
         task = task_for(env_id)
         conditions = [key.split("|")[1] for key in results if key.startswith(f"{env_id}|")]
-        for k, algo in enumerate(algos):
-            found = [(c, rl["paired"]) for c in conditions
+        series = {}
+        for algo in algos_in(results):
+            found = [(row, rl["paired"]) for row, c in enumerate(conditions)
                      if (rl := results[f"{env_id}|{c}"]["rl"].get(algo)) is not None]
-            if not found:
-                continue
-            y = np.array([conditions.index(c) for c, _ in found]) + (k - (len(algos) - 1) / 2) * 0.8 / len(algos)
-            d = np.array([p["difference"] for _, p in found])
-            lo, hi = np.array([p["ci95"] for _, p in found]).T
-            ax.errorbar(d, y, xerr=[d - lo, hi - d], fmt="o", ms=4, capsize=2, color=f"C{k}", label=algo_label(algo))
-        ax.axvline(0.0, color="k", lw=0.8)
-        ax.set_yticks(range(len(conditions)), conditions)
-        ax.invert_yaxis()
+            if found:
+                series[algo_label(algo)] = ([row for row, _ in found], [p["difference"] for _, p in found],
+                                            *zip(*(p["ci95"] for _, p in found), strict=True))
+        interval_panel(ax, conditions, series, colors)
         ax.set_xlabel(f"{PRIMARY[task.name]}, learner - {results[f'{env_id}|{conditions[0]}']['reference']['name']}")
         ax.set_title(task.short_name())
-        ax.grid(alpha=0.3)
     shown = {label: handle for ax in axes[0] for handle, label in zip(*ax.get_legend_handles_labels(), strict=True)}
     if shown:                                     # every learner once (one colour each in every panel)
         axes[0][0].legend(shown.values(), shown.keys(), fontsize=7)

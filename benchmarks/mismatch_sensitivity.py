@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.benchmark import BASE_SEED, PRIMARY, algo_label, algo_of, score
+from agents.benchmark import BASE_SEED, PRIMARY, algo_label, algo_of, interval_panel, score
 from agents.evaluation import MISMATCH, make_eval_env
 from parafoil_env.envs import ENV_IDS, task_for
 
@@ -32,8 +32,7 @@ def plants(env_id, n_episodes, base_seed):
     env.reset(seed=base_seed)
     models = env.unwrapped.engine.sim.row_models
     env.close()
-    return np.array([[m.params.rigging_deg if k == "rigging_deg" else getattr(m.params, k) for k in PARAMETERS]
-                     for m in models])
+    return np.array([[getattr(m.params, k) for k in PARAMETERS] for m in models])
 
 
 def range_fit(values, y, n_boot=2000, seed=0):
@@ -83,17 +82,11 @@ def plot(all_fits, path):
 
     fig, axes = plt.subplots(1, len(all_fits), figsize=(5 * len(all_fits), 3.5), squeeze=False)
     for ax, (env_id, fits) in zip(axes[0], all_fits.items(), strict=True):
-        for k, (label, (coefficients, (lo, hi))) in enumerate(fits.items()):
-            y = np.arange(len(PARAMETERS)) + (k - (len(fits) - 1) / 2) * 0.8 / len(fits)
-            ax.errorbar(coefficients, y, xerr=[coefficients - lo, hi - coefficients], fmt="o", ms=4, capsize=2,
-                        color=f"C{k}", label=label)
-        ax.axvline(0.0, color="k", lw=0.8)
-        ax.set_yticks(range(len(PARAMETERS)), PARAMETERS)
-        ax.invert_yaxis()
+        rows = range(len(PARAMETERS))
+        interval_panel(ax, PARAMETERS, {label: (rows, c, lo, hi) for label, (c, (lo, hi)) in fits.items()})
         task = task_for(env_id)
         ax.set_xlabel(f"{PRIMARY[task.name]} across the parameter's range")
         ax.set_title(f"{task.short_name()}, mismatch")
-        ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
