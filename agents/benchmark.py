@@ -671,7 +671,8 @@ def main(argv=None):
         args.episodes = min(args.episodes, 4)
         args.validation_episodes = min(args.validation_episodes, 4)
         for env_id in args.env:
-            for algo, steps in (("ppo", 4096), ("sac", 600), ("ppo_residual", 4096), ("ppo_yawrate", 4096)):
+            for algo, steps in (("ppo", 4096), ("sac", 600), ("ppo_residual", 4096), ("ppo_yawrate", 4096),
+                                ("sac_residual", 600)):
                 train(algo, env_id, steps, 0, None, None, f"{args.runs}/{run_name(algo, env_id, 0)}",
                       progress_bar=False, checkpoint_freq=10**9)
     results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained,

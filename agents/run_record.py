@@ -96,7 +96,7 @@ def plot(record, path, prefixes=("runs/final/",)):
     style per prefix, one colour per algorithm)."""
     import matplotlib.pyplot as plt
 
-    colors = dict(zip(ALGOS, ("tab:blue", "tab:red", "tab:green", "tab:purple"), strict=True))
+    colors = dict(zip(ALGOS, ("tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange"), strict=True))
     by_env = runs_under(record, prefixes)
     fig, axes = plt.subplots(len(by_env), 2, figsize=(11, 3.2 * len(by_env)), squeeze=False)
     for row, (env_id, entries) in enumerate(sorted(by_env.items())):

@@ -31,7 +31,7 @@ RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_
             "exploration_noise")
 # "<algo>_residual": the algorithm as a residual on the task's reference controller; "<algo>_yawrate": the
 # algorithm as the outer loop of NDI, commanding a yaw rate to its inner loop (agents/hybrid.py)
-ALGOS = ("ppo", "sac", "ppo_residual", "ppo_yawrate")
+ALGOS = ("ppo", "sac", "ppo_residual", "ppo_yawrate", "sac_residual")
 # each hybrid's hyperparameter (a hybrid algorithm needs its own and no other)
 HYBRID_KEYS = {"_residual": "residual_scale", "_yawrate": "yaw_rate_max_deg"}
 # "sb3": Stable-Baselines3 with torch (the default and the reference); "sbx": SBX, its JAX port by the
@@ -328,7 +328,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     if entry.get("actor_smoothness") is not None:         # null: off
         from agents.smoothness import validate_smoothness
 
-        if algo != "sac":
+        if algo.split("_")[0] != "sac":
             raise ValueError(f"actor_smoothness is a term of SAC's actor, not of {algo}")
         smoothness = validate_smoothness(entry["actor_smoothness"])
     residual = entry.get("residual_scale")

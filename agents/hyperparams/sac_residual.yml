@@ -1,0 +1,17 @@
+# Residual SAC on each task's analytic reference (agents/hybrid.py): the agent's action times residual_scale
+# is added to the reference's; the observation gains the reference's action. Otherwise sac.yml's entries
+# (`base: sac`), the backend SBX as for SAC (`train.py --backend sbx`).
+# Heading: full authority (residual_scale 1.0, as the heading residual PPO) and 0.5M steps (docs/TRAINING.md).
+Parafoil9DOF-Heading-v0:
+  base: sac
+  residual_scale: 1.0
+  n_timesteps: 500000
+
+# height loss and landing: sac.yml's entries at the residual PPO's scale, not trained yet (docs/TRAINING.md)
+Parafoil9DOF-HeightLoss-v0:
+  base: sac
+  residual_scale: 0.3
+
+Parafoil9DOF-LandingZone-v0:
+  base: sac
+  residual_scale: 0.3
