@@ -15,7 +15,7 @@ import pytest
 import yaml
 
 from agents import benchmark
-from agents.evaluation import CHUNK, evaluate
+from agents.evaluation import CHUNK, evaluate, make_eval_env
 from agents.training import load_hyperparams, load_model, train
 from baselines.policies import NDIHeadingPolicy
 from parafoil_env.envs.tasks.heading import min_time_error
@@ -194,16 +194,16 @@ def test_quick_benchmark_runs_end_to_end(tmp_path):
                               "--conditions", "nominal"])
     entry = results["Parafoil9DOF-LandingZone-v0|nominal"]
     assert {"random", "precision guidance + NDI", "ppo-seed0", "sac-seed0", "ppo_residual-seed0",
-            "ppo_yawrate-seed0"} \
+            "ppo_yawrate-seed0", "sac_residual-seed0"} \
         <= set(entry["controllers"])
-    assert set(entry["rl"]) == {"ppo", "sac", "ppo_residual", "ppo_yawrate"}
+    assert set(entry["rl"]) == {"ppo", "sac", "ppo_residual", "ppo_yawrate", "sac_residual"}
     data = json.loads((tmp_path / "benchmark.json").read_text())
     miss = [r["miss_m"] for r in data["Parafoil9DOF-LandingZone-v0|nominal"]["controllers"]["random"]]
     assert len(miss) == 4 and np.isfinite(miss).all()
     assert all((tmp_path / name).exists() for name in ("benchmark.md", "learning_curves.png", "paired_differences.png"))
     record = json.loads((tmp_path / "training_runs.json").read_text())
     assert sorted((e["algo"], e["timesteps"]) for e in record.values()) == \
-        [("ppo", 4096), ("ppo_residual", 4096), ("ppo_yawrate", 4096), ("sac", 600)]
+        [("ppo", 4096), ("ppo_residual", 4096), ("ppo_yawrate", 4096), ("sac", 600), ("sac_residual", 600)]
     assert all(e["train_time"].endswith("steps") and e["env_id"] == "Parafoil9DOF-LandingZone-v0"
                for e in record.values())
     assert "| SAC | landingzone | 0 | 600 |" in (tmp_path / "benchmark.md").read_text()
@@ -523,3 +523,28 @@ def test_sbx_backend_trains_resumes_exactly_and_evaluates_like_the_model(tmp_pat
     np.testing.assert_array_equal(a.predict(obs)[0], a.model.predict(block, deterministic=True)[0][:5])
     with pytest.raises(ValueError, match="backend"):
         train("sac", timesteps=10, progress_bar=False, backend="jax")
+
+
+def test_a_sac_residual_trains_on_sacs_settings_and_adds_its_action_to_ndis(tmp_path):
+    from agents.hybrid import ResidualController
+    from agents.training import algorithms
+
+    heading = "Parafoil9DOF-Heading-v0"
+    run = train("sac_residual", heading, timesteps=300, n_envs=2, output=tmp_path / "run", progress_bar=False,
+                backend="sbx", overrides={**TINY_SAC, "eval_freq": 10_000})
+    settings = yaml.safe_load((run / "config.yml").read_text())["hyperparameters"]
+    assert settings["residual_scale"] == 1.0                             # sac_residual.yml on sac.yml's entry
+    assert settings["actor_smoothness"] == load_hyperparams("sac", heading)["actor_smoothness"]
+    make = benchmark.controller_for("sac_residual", heading, run / "final_model.zip", run / "vecnormalize.pkl")
+    env = make_eval_env(heading, 3, "nominal", env_options=make.env_options)
+    obs, _ = env.reset(seed=4)
+    hybrid = make(env)
+    assert isinstance(hybrid, ResidualController) and isinstance(hybrid.agent.model, algorithms("sbx")["sac"])
+    reference, _ = NDIHeadingPolicy(env, "best", wind="estimated").predict(obs)
+    residual, _ = hybrid.agent.predict(np.concatenate([obs, reference], axis=1).astype(np.float32))
+    action, _ = hybrid.predict(obs)
+    np.testing.assert_array_equal(action, np.clip(reference + residual, -1.0, 1.0).astype(np.float32))
+    assert not np.allclose(action, reference)                            # the untrained residual is not zero
+    with pytest.raises(ValueError, match="not of ppo_residual"):
+        train("ppo_residual", heading, timesteps=10, output=tmp_path / "ppo", progress_bar=False,
+              overrides={"actor_smoothness": {"weight": 1.0, "noise": 0.1}})
