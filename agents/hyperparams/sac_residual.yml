@@ -2,7 +2,8 @@
 # is added to the reference's; the observation gains the reference's action. Otherwise sac.yml's entries
 # (`base: sac`), the backend SBX as for SAC (`train.py --backend sbx`).
 # Heading: full authority (residual_scale 1.0, as the heading residual PPO) and 0.5M steps: 8.36 deg on validation,
-# the mean of five seeds, against plain SAC's 8.214 and NDI's 6.725; not in the benchmark (docs/TRAINING.md).
+# the mean of five seeds, against plain SAC's 8.214 and NDI's 6.725 (at 0.3 of the authority 8.631, two seeds);
+# not in the benchmark (docs/TRAINING.md).
 Parafoil9DOF-Heading-v0:
   base: sac
   residual_scale: 1.0
