@@ -41,7 +41,7 @@ from agents.evaluation import (
 )
 from agents.features import Features
 from agents.hybrid import ResidualController, YawRateController
-from agents.training import ALGOS, run_name
+from agents.training import ALGOS, base_algorithm, run_name
 from baselines.landing import PrecisionLandingPolicy
 from baselines.policies import LandingPolicy, NDIHeadingPolicy, OrbitPolicy
 from parafoil_env.envs import ENV_IDS, task_for
@@ -671,8 +671,8 @@ def main(argv=None):
         args.episodes = min(args.episodes, 4)
         args.validation_episodes = min(args.validation_episodes, 4)
         for env_id in args.env:
-            for algo, steps in (("ppo", 4096), ("sac", 600), ("ppo_residual", 4096), ("ppo_yawrate", 4096),
-                                ("sac_residual", 600)):
+            for algo in ALGOS:
+                steps = 600 if base_algorithm(algo) == "sac" else 4096
                 train(algo, env_id, steps, 0, None, None, f"{args.runs}/{run_name(algo, env_id, 0)}",
                       progress_bar=False, checkpoint_freq=10**9)
     results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained,

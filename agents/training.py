@@ -32,6 +32,7 @@ RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_
 # "<algo>_residual": the algorithm as a residual on the task's reference controller; "<algo>_yawrate": the
 # algorithm as the outer loop of NDI, commanding a yaw rate to its inner loop (agents/hybrid.py)
 ALGOS = ("ppo", "sac", "ppo_residual", "ppo_yawrate", "sac_residual")
+
 # each hybrid's hyperparameter (a hybrid algorithm needs its own and no other)
 HYBRID_KEYS = {"_residual": "residual_scale", "_yawrate": "yaw_rate_max_deg"}
 # "sb3": Stable-Baselines3 with torch (the default and the reference); "sbx": SBX, its JAX port by the
@@ -44,6 +45,11 @@ PARTIAL = ".partial"  # a checkpoint's model file while the checkpoint is being 
 
 class TrainingDiverged(RuntimeError):
     """A run that stopped because its policy's outputs were no longer finite (not a bad argument)."""
+
+
+def base_algorithm(algo):
+    """The RL algorithm under a name of ALGOS ('sac_residual' -> 'sac')."""
+    return algo.partition("_")[0]
 
 
 def algorithms(backend="sb3"):
@@ -60,7 +66,7 @@ def algorithms(backend="sb3"):
     else:
         raise ValueError(f"unknown backend {backend!r}; choose from {BACKENDS}")
     classes = {"ppo": PPO, "sac": SAC}
-    return {name: classes[name.split("_")[0]] for name in ALGOS}
+    return {name: classes[base_algorithm(name)] for name in ALGOS}
 
 
 def backend_of(model_path):
@@ -328,7 +334,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     if entry.get("actor_smoothness") is not None:         # null: off
         from agents.smoothness import validate_smoothness
 
-        if algo.split("_")[0] != "sac":
+        if base_algorithm(algo) != "sac":
             raise ValueError(f"actor_smoothness is a term of SAC's actor, not of {algo}")
         smoothness = validate_smoothness(entry["actor_smoothness"])
     residual = entry.get("residual_scale")
