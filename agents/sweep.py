@@ -31,7 +31,16 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from agents.training import ALGOS, BACKENDS, TrainingDiverged, latest_checkpoint, load_hyperparams, run_name, train
+from agents.training import (
+    ALGOS,
+    BACKENDS,
+    TrainingDiverged,
+    base_algorithm,
+    latest_checkpoint,
+    load_hyperparams,
+    run_name,
+    train,
+)
 
 EXPERIMENT = "tune"
 MAX_FAILURES = 3
@@ -85,7 +94,7 @@ def run_trial(config):
 def steps_taken(algo, entry, timesteps):
     """The environment steps `train` takes for a budget: PPO learns in whole rollouts (n_envs x n_steps),
     SAC in whole steps of its n_envs (SB3's `learn` stops at the first chunk reaching the budget)."""
-    chunk = int(entry.get("n_envs", 1)) * (int(entry.get("n_steps", 2048)) if algo.startswith("ppo") else 1)
+    chunk = int(entry.get("n_envs", 1)) * (int(entry.get("n_steps", 2048)) if base_algorithm(algo) == "ppo" else 1)
     return -(-int(timesteps) // chunk) * chunk
 
 

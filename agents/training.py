@@ -32,7 +32,6 @@ RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_
 # "<algo>_residual": the algorithm as a residual on the task's reference controller; "<algo>_yawrate": the
 # algorithm as the outer loop of NDI, commanding a yaw rate to its inner loop (agents/hybrid.py)
 ALGOS = ("ppo", "sac", "ppo_residual", "ppo_yawrate", "sac_residual")
-
 # each hybrid's hyperparameter (a hybrid algorithm needs its own and no other)
 HYBRID_KEYS = {"_residual": "residual_scale", "_yawrate": "yaw_rate_max_deg"}
 # "sb3": Stable-Baselines3 with torch (the default and the reference); "sbx": SBX, its JAX port by the
