@@ -8,7 +8,10 @@ segment of: the ideal minimum-time turn (`tasks.heading.min_time_error`, the zer
 heading score), NDI (best, the benchmark's reference) and the best two-switch bang-bang turn (full
 asymmetric brake toward the command until t1, full brake the other way for d seconds, none after;
 t1 and d searched on a 0.1 s grid with the model for each step: an open-loop turn that knows the
-step and the plant). The excess over the ideal turn is the benchmark's score for that step.
+step and the plant), and the same turn with the symmetric brake pumped until t1: full while the canopy
+pitches up (q_p > 0), none otherwise (in phase with the canopy's pitch oscillation; the turn rate rises
+above the steady one that the ideal turn assumes). The excess over the ideal turn is the benchmark's score
+for that step.
 """
 
 import argparse
@@ -26,17 +29,24 @@ from parafoil_env.model import DELTA_A_MAX, DT
 ENV_ID = "Parafoil9DOF-Heading-v0"
 
 
-class BangBang:
-    """Row i: delta_a = sign * full until t1[i], -sign * full for d[i] seconds, then 0; no symmetric brake."""
+Q_P = 13          # the canopy's pitch rate in the state (parafoil_env.dynamics)
 
-    def __init__(self, env, t1, d, sign):
+
+class BangBang:
+    """Row i: delta_a = sign * full until t1[i], -sign * full for d[i] seconds, then 0. The symmetric brake
+    none, or with `pump` full while t < t1[i] and the canopy pitches up (q_p > 0), none otherwise."""
+
+    def __init__(self, env, t1, d, sign, pump=False):
         self.sim = env.unwrapped.engine.sim
         self.t1, self.t2, self.sign = np.asarray(t1), np.asarray(t1) + np.asarray(d), float(sign)
+        self.pump = pump
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         t = self.sim.t
-        u = np.where(t < self.t1 - 1e-9, self.sign, np.where(t < self.t2 - 1e-9, -self.sign, 0.0))
-        return actions_from_brakes(np.column_stack([np.zeros_like(u), u * DELTA_A_MAX])), state
+        first = t < self.t1 - 1e-9
+        u = np.where(first, self.sign, np.where(t < self.t2 - 1e-9, -self.sign, 0.0))
+        delta_s = (first & (self.sim.X[:, Q_P] > 0.0)).astype(float) if self.pump else np.zeros_like(u)
+        return actions_from_brakes(np.column_stack([delta_s, u * DELTA_A_MAX])), state
 
 
 def segment_errors(step_deg, segment_s, n, make_controller, seed=7):
@@ -58,21 +68,24 @@ def main():
     d = np.arange(0.0, 3.05, 0.1)
     grid = np.array([(a, b) for a in t1 for b in d])
     print("mean |heading error| over the segment (deg); excess over the ideal minimum-time turn in brackets\n")
-    print("| step (deg) | ideal turn | NDI (best) | best two-switch bang-bang | its t1, d (s) |")
-    print("|---:|---:|---:|---:|---|")
+    print("| step (deg) | ideal turn | NDI (best) | best two-switch bang-bang | its t1, d (s) "
+          "| the same, pumped | its t1, d (s) |")
+    print("|---:|---:|---:|---:|---|---:|---|")
     for step in args.steps_deg:
         ndi, env = segment_errors(step, args.segment_s, 1, lambda e: NDIHeadingPolicy(e, "best", wind="estimated"))
         first = ndi[0, 0]
         sign = float(np.sign(first))
         ideal = np.abs(min_time_error(np.zeros(len(ndi)), first, FRAME_SKIP * DT,
                                       *ideal_turn(env.unwrapped.engine.sim))).mean()
-        bang, _ = segment_errors(step, args.segment_s, len(grid),
-                                 lambda e, sign=sign: BangBang(e, grid[:, 0], grid[:, 1], sign))
-        scores = np.abs(bang).mean(axis=0)
-        best = int(np.argmin(scores))
         ndi_mean = np.abs(ndi).mean()
-        print(f"| {step:.0f} | {ideal:.2f} | {ndi_mean:.2f} ({ndi_mean - ideal:+.2f}) | {scores[best]:.2f} "
-              f"({scores[best] - ideal:+.2f}) | {grid[best, 0]:.1f}, {grid[best, 1]:.1f} |")
+        cells = [f"{step:.0f}", f"{ideal:.2f}", f"{ndi_mean:.2f} ({ndi_mean - ideal:+.2f})"]
+        for pump in (False, True):
+            bang, _ = segment_errors(step, args.segment_s, len(grid),
+                                     lambda e, sign=sign, pump=pump: BangBang(e, grid[:, 0], grid[:, 1], sign, pump))
+            scores = np.abs(bang).mean(axis=0)
+            best = int(np.argmin(scores))
+            cells += [f"{scores[best]:.2f} ({scores[best] - ideal:+.2f})", f"{grid[best, 0]:.1f}, {grid[best, 1]:.1f}"]
+        print("| " + " | ".join(cells) + " |", flush=True)
 
 
 if __name__ == "__main__":
