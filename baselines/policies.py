@@ -18,8 +18,10 @@ import numpy as np
 from baselines.glide_polar import glide_polar
 from baselines.ndi import NDIController
 from baselines.wind_estimate import measure
+from parafoil_env.dynamics import wrap_angle
 from parafoil_env.envs.core import glide_trim
 from parafoil_env.envs.engine import actions_from_brakes
+from parafoil_env.model import DELTA_A_MAX
 from parafoil_env.wind import WindEstimator
 
 
@@ -97,6 +99,35 @@ class NDIHeadingPolicy(EnginePolicy):
     def controls(self, i, ctl):
         e = self.engine
         return 0.0, ctl.command(e.sim.X[i], psi_cmd=e.task_var("command_rad")[i], wind=self.inversion_wind(i))
+
+
+def pumped_delta_s(state):
+    """The symmetric brake of a pumped turn: full while the canopy pitches up (q_p > 0), none otherwise, in
+    phase with its pitch oscillation; with full asymmetric brake the canopy then turns faster than its steady
+    maximum turn rate (benchmarks/heading_floor.py, docs/TRAINING.md). `state` (18,) or (n, 18)."""
+    return (np.asarray(state)[..., 13] > 0.0).astype(float)
+
+
+class PumpedTurnNDIPolicy(NDIHeadingPolicy):
+    """NDI heading with pumped turns: farther than `switch_deg` from the command, full asymmetric brake
+    toward it with the symmetric brake pumped (`pumped_delta_s`); within it the NDI law with no symmetric
+    brake. The inversion uses the symmetric brake's actual position (rate limited, it is still releasing
+    for a second after the switch). `switch_deg` 30 was chosen on the validation scenarios (20, 25, 30, 35,
+    45 deg tried)."""
+
+    def __init__(self, env, variant="best", wind="estimated", plant="nominal", switch_deg=30.0):
+        super().__init__(env, variant, wind, plant)
+        self.switch = math.radians(switch_deg)
+
+    def controls(self, i, ctl):
+        e = self.engine
+        x, command = e.sim.X[i], e.task_var("command_rad")[i]
+        ctl.delta_s = e.sim.B[i, 0]
+        delta_a = ctl.command(x, psi_cmd=command, wind=self.inversion_wind(i))
+        error = wrap_angle(command - x[8])
+        if abs(error) > self.switch:
+            return float(pumped_delta_s(x)), math.copysign(DELTA_A_MAX, error)
+        return 0.0, delta_a
 
 
 class YawRateInnerLoop(EnginePolicy):

@@ -21,7 +21,7 @@ import numpy as np
 
 import parafoil_env  # noqa: F401  (registers the ids)
 from agents.evaluation import FRAME_SKIP, ideal_turn, run_episodes
-from baselines.policies import NDIHeadingPolicy
+from baselines.policies import NDIHeadingPolicy, pumped_delta_s
 from parafoil_env.envs.engine import actions_from_brakes
 from parafoil_env.envs.tasks.heading import min_time_error
 from parafoil_env.model import DELTA_A_MAX, DT
@@ -29,12 +29,9 @@ from parafoil_env.model import DELTA_A_MAX, DT
 ENV_ID = "Parafoil9DOF-Heading-v0"
 
 
-Q_P = 13          # the canopy's pitch rate in the state (parafoil_env.dynamics)
-
-
 class BangBang:
     """Row i: delta_a = sign * full until t1[i], -sign * full for d[i] seconds, then 0. The symmetric brake
-    none, or with `pump` full while t < t1[i] and the canopy pitches up (q_p > 0), none otherwise."""
+    none, or with `pump` pumped while t < t1[i] (`baselines.policies.pumped_delta_s`)."""
 
     def __init__(self, env, t1, d, sign, pump=False):
         self.sim = env.unwrapped.engine.sim
@@ -45,7 +42,7 @@ class BangBang:
         t = self.sim.t
         first = t < self.t1 - 1e-9
         u = np.where(first, self.sign, np.where(t < self.t2 - 1e-9, -self.sign, 0.0))
-        delta_s = (first & (self.sim.X[:, Q_P] > 0.0)).astype(float) if self.pump else np.zeros_like(u)
+        delta_s = np.where(first, pumped_delta_s(self.sim.X), 0.0) if self.pump else np.zeros_like(u)
         return actions_from_brakes(np.column_stack([delta_s, u * DELTA_A_MAX])), state
 
 

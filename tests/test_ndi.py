@@ -7,9 +7,12 @@ import numpy as np
 import pytest
 
 import parafoil_env  # noqa: F401
+from agents.evaluation import evaluate
 from baselines.ndi import VARIANTS, NDIVariant, inversion_terms, run_heading
-from baselines.policies import LandingPolicy, NDIHeadingPolicy, OrbitPolicy
+from baselines.policies import LandingPolicy, NDIHeadingPolicy, OrbitPolicy, PumpedTurnNDIPolicy, pumped_delta_s
 from parafoil_env import ParafoilModel
+from parafoil_env.envs.engine import actions_from_brakes
+from parafoil_env.model import DELTA_A_MAX
 
 
 @pytest.fixture(scope="module")
@@ -128,3 +131,56 @@ def test_landing_policy_lands_near_the_target_without_wind():
     env = gym.make("Parafoil9DOF-LandingZone-v0", frame_skip=5, wind_speed=(0.0, 0.0))
     misses = [_episode(env, LandingPolicy(env), seed)[-1]["distance_m"] for seed in range(5)]
     assert np.median(misses) < 50.0 and max(misses) < 120.0
+
+
+
+def _turned_deg(env, delta_s_of_state, seconds=10.0):
+    """Heading turned (deg) at full asymmetric brake from the glide, the symmetric brake a function of the state."""
+    env.reset(seed=1)
+    sim, errors = env.unwrapped.engine.sim, []
+    for _ in range(int(round(seconds / 0.1))):
+        _, _, _, _, info = env.step(actions_from_brakes(np.array([[delta_s_of_state(sim.X[0]), DELTA_A_MAX]]))[0])
+        errors.append(math.radians(info["heading_error_deg"]))
+    errors = np.unwrap(errors)
+    return math.degrees(errors[0] - errors[-1])
+
+
+def test_pumping_the_symmetric_brake_with_the_canopy_pitch_rate_turns_faster_than_the_steady_turn():
+    env = gym.make("Parafoil9DOF-Heading-v0", frame_skip=5, command_interval=(30.0, 30.0))
+    steady = _turned_deg(env, lambda x: 0.0)
+    pumped = _turned_deg(env, pumped_delta_s)
+    against = _turned_deg(env, lambda x: 1.0 - pumped_delta_s(x))        # the same pump out of phase
+    assert 100.0 < steady < 140.0                                      # about 16 deg/s once rolled in
+    assert pumped > steady + 10.0 and against < steady                 # in phase it adds turn, out of phase it costs
+    assert pumped_delta_s(np.stack([np.zeros(18), np.eye(18)[13]])).tolist() == [0.0, 1.0]
+
+
+def test_pumped_turn_ndi_turns_far_from_the_command_and_is_ndi_near_it():
+    env = gym.make("Parafoil9DOF-Heading-v0", frame_skip=5)
+    env.reset(seed=4)
+    pumped, ndi = PumpedTurnNDIPolicy(env), NDIHeadingPolicy(env, wind="estimated")
+    engine, phases = env.unwrapped.engine, set()
+    for _ in range(400):
+        x, delta_s = engine.sim.X[0].copy(), engine.sim.B[0, 0]
+        error = math.remainder(engine.task_var("command_rad")[0] - x[8], 2.0 * math.pi)
+        action, _ = pumped.predict(np.zeros(1))
+        ndi_action, _ = ndi.predict(np.zeros(1))
+        if abs(error) > math.radians(30.0):
+            bang = actions_from_brakes(np.array([[pumped_delta_s(x), math.copysign(DELTA_A_MAX, error)]]))[0]
+            np.testing.assert_allclose(action, bang)
+            phases.add("turn")
+        else:
+            assert action[0] == ndi_action[0] == -1.0                     # no symmetric brake
+            if delta_s == 0.0:                                            # the pump released: NDI's own law
+                np.testing.assert_allclose(action, ndi_action, atol=1e-9)
+                phases.add("ndi")
+        env.step(action)
+    assert phases == {"turn", "ndi"}
+
+
+def test_pumped_turn_ndi_scores_below_ndi_on_heading_commands():
+    score = {name: np.mean([r["heading_excess_deg"] for r in evaluate("Parafoil9DOF-Heading-v0", make, "nominal",
+                                                                       4, 200)])
+             for name, make in (("ndi", lambda e: NDIHeadingPolicy(e, wind="estimated")),
+                                ("pumped", lambda e: PumpedTurnNDIPolicy(e)))}
+    assert score["pumped"] < score["ndi"] - 0.5, score
