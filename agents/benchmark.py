@@ -43,7 +43,7 @@ from agents.features import Features
 from agents.hybrid import ResidualController, YawRateController
 from agents.training import ALGOS, base_algorithm, run_name
 from baselines.landing import PrecisionLandingPolicy
-from baselines.policies import LandingPolicy, NDIHeadingPolicy, OrbitPolicy
+from baselines.policies import LandingPolicy, NDIHeadingPolicy, OrbitPolicy, PumpedTurnNDIPolicy
 from parafoil_env.envs import ENV_IDS, task_for
 
 BASE_SEED = 100_000           # test scenario seeds, disjoint from training and EvalCallback seeds
@@ -70,6 +70,7 @@ def analytic_controllers(env_id):
     if task == "heading":
         out["NDI (paper)"] = lambda env: NDIHeadingPolicy(env, "paper", wind="estimated")
         out["NDI (best, oracle wind)"] = lambda env: NDIHeadingPolicy(env, "best")
+        out["NDI + pumped turns"] = lambda env: PumpedTurnNDIPolicy(env)
     elif task == "height_loss":
         out["orbit by heading (oracle wind)"] = lambda env: OrbitPolicy(env)
     else:
@@ -490,7 +491,7 @@ def merge(stored, results, algos):
     """`stored` with the rows of `results` (an evaluation of some tasks, conditions and `algos`) in place
     of its own: the analytic rows evaluated again must equal the stored ones (the same scenarios and
     code; `close`), else the stored learned rows would be compared against another reference. The
-    stored analytic rows are kept."""
+    stored analytic rows are kept; an analytic row new to `stored` is added after them."""
     merged = dict(stored)
     for key, entry in results.items():
         if key not in stored:
@@ -498,12 +499,14 @@ def merge(stored, results, algos):
             continue
         old = stored[key]
         analytic = [name for name in entry["controllers"] if algo_of(name) is None]
-        changed = [name for name in analytic if not close(old["controllers"].get(name), entry["controllers"][name])]
+        changed = [name for name in analytic
+                   if name in old["controllers"] and not close(old["controllers"][name], entry["controllers"][name])]
         if changed or not close(old["reference"], entry["reference"]):
             raise ValueError(f"{key}: the analytic rows {changed or [old['reference']['name']]} differ from the "
                              "stored ones; evaluate every controller again instead of updating")
         controllers = {name: rows for name, rows in old["controllers"].items() if algo_of(name) not in algos}
-        controllers.update((name, rows) for name, rows in entry["controllers"].items() if algo_of(name))
+        controllers.update((name, rows) for name, rows in entry["controllers"].items()
+                           if algo_of(name) or name not in old["controllers"])
         # analytic rows first in their stored order, then the learned ones by algorithm and label
         order = sorted(controllers, key=lambda name: (-1, "") if algo_of(name) is None
                        else (ALGOS.index(algo_of(name)), name))
@@ -682,10 +685,12 @@ def main(argv=None):
     if args.update and (args.out / "benchmark.json").exists():
         evaluated = [] if args.baselines_only else args.algos
         results = merge(json.loads((args.out / "benchmark.json").read_text()), results, evaluated)
-        note = f" (updated: {', '.join(args.algos)} on {', '.join(args.env)}; trajectory figure not redrawn)"
+        what = "the analytic rows" if args.baselines_only else ", ".join(args.algos)
+        note = f" (updated: {what} on {', '.join(args.env)}; trajectory figure not redrawn)"
     (args.out / "benchmark.json").write_text(json.dumps(results, indent=1, default=float))
     table = markdown(results, args.episodes, args.base_seed)
-    summary = "" if args.baselines_only else report_head(results)
+    learned = any(entry["rl"] for entry in results.values())       # an update keeps the stored learners
+    summary = report_head(results) if learned else ""
     times = ""
     if runs := training_runs(results):   # none: analytic or pretrained rows only, no learning curves to draw
         present = [run for run in runs if Path(run, "progress.csv").exists()]
@@ -696,7 +701,7 @@ def main(argv=None):
         run_record.plot(shown, args.out / "learning_curves.png", prefixes)
     (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{summary}{table}\nEvaluation time "
                                            f"{time.time() - started:.0f} s{note}.\n" + times)
-    if not args.baselines_only:
+    if learned:
         paired_figure(results, args.out / "paired_differences.png")
     if not args.update:          # the figure shows every task and algorithm; an update evaluates some
         trajectory_figure(args.env, args.runs, args.seeds, args.pretrained, args.out / "benchmark_trajectories.png",
@@ -705,7 +710,7 @@ def main(argv=None):
     if args.export_pretrained and not args.quick:
         export_pretrained(args.env, args.runs, args.seeds, args.validation_episodes, args.algos, args.checkpoint)
     print(table)
-    if not args.baselines_only:
+    if learned:
         print(headline(results))
         print(gaps(results))
         print(paired_differences(results))

@@ -309,6 +309,13 @@ def test_an_update_replaces_only_the_evaluated_algorithms_rows():
     update["task|nominal"]["controllers"]["guidance"] = [{"miss_m": 1.001}]
     with pytest.raises(ValueError, match="guidance"):
         benchmark.merge(stored, update, ["sac"])
+    # an analytic row the stored results lack is added after theirs; an update of the analytic rows alone
+    # keeps every learner
+    update["task|nominal"]["controllers"] = {"guidance": [{"miss_m": 1.0}], "stronger law": [{"miss_m": 0.5}]}
+    update["task|nominal"]["rl"] = {}
+    merged = benchmark.merge(stored, update, [])["task|nominal"]
+    assert list(merged["controllers"]) == ["guidance", "stronger law", "ppo-seed0", "sac-seed0"]
+    assert merged["controllers"]["stronger law"] == [{"miss_m": 0.5}] and merged["rl"] == stored["task|nominal"]["rl"]
 
 
 def test_a_learners_summary_is_its_seeds_rows_recomputed_and_seeds_of_two_results_pool():
