@@ -30,6 +30,7 @@ from agents.evaluation import (
     CONDITIONS,
     FRAME_SKIP,
     REFERENCES,
+    STRONGER,
     AgentFactory,
     RandomController,
     SB3Controller,
@@ -43,7 +44,7 @@ from agents.features import Features
 from agents.hybrid import ResidualController, YawRateController
 from agents.training import ALGOS, base_algorithm, run_name
 from baselines.landing import PrecisionLandingPolicy
-from baselines.policies import LandingPolicy, NDIHeadingPolicy, OrbitPolicy, PumpedTurnNDIPolicy
+from baselines.policies import LandingPolicy, NDIHeadingPolicy, OrbitPolicy
 from parafoil_env.envs import ENV_IDS, task_for
 
 BASE_SEED = 100_000           # test scenario seeds, disjoint from training and EvalCallback seeds
@@ -70,12 +71,12 @@ def analytic_controllers(env_id):
     if task == "heading":
         out["NDI (paper)"] = lambda env: NDIHeadingPolicy(env, "paper", wind="estimated")
         out["NDI (best, oracle wind)"] = lambda env: NDIHeadingPolicy(env, "best")
-        out["NDI + pumped turns"] = lambda env: PumpedTurnNDIPolicy(env)
     elif task == "height_loss":
         out["orbit by heading (oracle wind)"] = lambda env: OrbitPolicy(env)
     else:
         out["precision guidance (oracle wind)"] = lambda env: PrecisionLandingPolicy(env, wind="oracle")
         out["T-approach (oracle wind)"] = lambda env: LandingPolicy(env)
+    out.update(STRONGER.get(task, {}))
     return out
 
 
@@ -108,8 +109,9 @@ def controller_for(algo, env_id, model, norm):
     features = Features(env_id, hyperparameters.get("features", ()))
     options = observation_options(hyperparameters.get("env_kwargs"))
     if algo.endswith("_residual"):
-        scale = float(hyperparameters["residual_scale"])
-        return AgentFactory(lambda env: ResidualController(env, algo, model, norm, scale, env_id, features), options)
+        scale, on = float(hyperparameters["residual_scale"]), hyperparameters.get("residual_on")
+        return AgentFactory(lambda env: ResidualController(env, algo, model, norm, scale, env_id, features, on),
+                            options)
     if algo.endswith("_yawrate"):
         yaw_rate_max = math.radians(hyperparameters["yaw_rate_max_deg"])
         return AgentFactory(lambda env: YawRateController(env, algo, model, norm, yaw_rate_max, features), options)

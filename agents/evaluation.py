@@ -16,7 +16,7 @@ import numpy as np
 
 import parafoil_env  # noqa: F401  (registers the ids)
 from baselines.landing import PrecisionLandingPolicy
-from baselines.policies import NDIHeadingPolicy, OrbitPolicy
+from baselines.policies import NDIHeadingPolicy, OrbitPolicy, PumpedTurnNDIPolicy
 from parafoil_env.envs.tasks import task_for
 from parafoil_env.envs.tasks.heading import min_time_error, step_response
 from parafoil_env.model import DELTA_A_MAX
@@ -50,6 +50,14 @@ REFERENCES = {
                     lambda env, plant="nominal": OrbitPolicy(env, wind="estimated", plant=plant)),
     "landing_zone": ("precision guidance + NDI",
                      lambda env, plant="nominal": PrecisionLandingPolicy(env, plant=plant)),
+}
+
+
+# Analytic laws stronger than a task's reference, by task: rows of the benchmark beside it (the goals' verdicts
+# stay the reference's), and bases a residual hybrid can fly on instead of the reference (`residual_on`).
+STRONGER = {
+    "heading": {"NDI + pumped turns":
+                lambda env, plant="nominal": PumpedTurnNDIPolicy(env, wind="estimated", plant=plant)},
 }
 
 

@@ -2,8 +2,10 @@
 
 Residual (`<algo>_residual`): the agent sees the environment's observation and the reference's action
 (two more entries), and its action, times `scale`, is added to the reference's (then clipped to the
-action box), so that an untrained agent (action about 0) flies the reference. Training wraps the SB3
-vector env in `ResidualVecEnv`; evaluation wraps the trained model in `ResidualController`.
+action box), so that an untrained agent (action about 0) flies the reference. The reference is the task's
+(`evaluation.REFERENCES`), or with `on` one of the task's stronger analytic laws (`evaluation.STRONGER`).
+Training wraps the SB3 vector env in `ResidualVecEnv`; evaluation wraps the trained model in
+`ResidualController`.
 
 Yaw rate (`<algo>_yawrate`): the agent is the outer loop of NDI (AIAA 2006-6130, Sec. VI): its action
 is the symmetric brake (the environment's units) and a yaw-rate command, its second entry times
@@ -15,16 +17,22 @@ from __future__ import annotations
 
 import numpy as np
 
-from agents.evaluation import REFERENCES, SB3Controller
+from agents.evaluation import REFERENCES, STRONGER, SB3Controller
 from agents.vec_wrapper import AppendingVecEnvWrapper, PicklableVecEnvWrapper, appended_box
 from baselines.policies import YawRateInnerLoop
 from parafoil_env.envs import task_for
 from parafoil_env.envs.engine import brakes_from_actions
 
 
-def reference_factory(env_id):
-    """The task's reference controller factory (`evaluation.REFERENCES`)."""
-    return REFERENCES[task_for(env_id).name][1]
+def reference_factory(env_id, on=None):
+    """The task's reference controller factory (`evaluation.REFERENCES`), or with `on` that of the task's
+    stronger analytic law of that name (`evaluation.STRONGER`)."""
+    task = task_for(env_id).name
+    if on is None:
+        return REFERENCES[task][1]
+    if on not in STRONGER.get(task, {}):
+        raise ValueError(f"residual_on must name one of {sorted(STRONGER.get(task, {}))} for {env_id}, got {on!r}")
+    return STRONGER[task][on]
 
 
 def combine(reference_action, residual, scale):
@@ -32,16 +40,16 @@ def combine(reference_action, residual, scale):
 
 
 class ResidualVecEnv(AppendingVecEnvWrapper):
-    """`ResidualVecEnv(ParafoilSB3VecEnv(env_id, ...), scale)`: the reference acts, the agent
+    """`ResidualVecEnv(ParafoilSB3VecEnv(env_id, ...), scale, on=None)`: the reference acts, the agent
     adds `scale` times its action. The reference reads the engine (it is bound to `venv`) once
     per step, after the step, as it does when it flies alone. A terminal observation (the next
     episode has begun in that row) carries a zero reference action."""
 
-    def __init__(self, venv, scale):
+    def __init__(self, venv, scale, on=None):
         if not scale > 0:
             raise ValueError(f"residual scale must be positive, got {scale!r}")
         super().__init__(venv, observation_space=appended_box(venv.observation_space, np.ones(2)))
-        self.reference = reference_factory(venv.env_id)(venv)
+        self.reference = reference_factory(venv.env_id, on)(venv)
         self.scale = float(scale)
         self._reference_action = np.zeros((venv.num_envs, 2), dtype=np.float32)
 
@@ -59,8 +67,8 @@ class ResidualVecEnv(AppendingVecEnvWrapper):
 class ResidualController:
     """A trained residual agent on top of the reference controller bound to `env`."""
 
-    def __init__(self, env, algo, model_path, vecnormalize_path, scale, env_id, features=None):
-        self.reference = reference_factory(env_id)(env)
+    def __init__(self, env, algo, model_path, vecnormalize_path, scale, env_id, features=None, on=None):
+        self.reference = reference_factory(env_id, on)(env)
         self.agent = SB3Controller(algo, model_path, vecnormalize_path, features)
         self.scale = scale
 

@@ -27,8 +27,8 @@ import numpy as np
 import yaml
 
 RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_eval_episodes", "train_on",
-            "residual_scale", "yaw_rate_max_deg", "features", "action_rate_penalty", "actor_smoothness",
-            "exploration_noise")
+            "residual_scale", "residual_on", "yaw_rate_max_deg", "features", "action_rate_penalty",
+            "actor_smoothness", "exploration_noise")
 # "<algo>_residual": the algorithm as a residual on the task's reference controller; "<algo>_yawrate": the
 # algorithm as the outer loop of NDI, commanding a yaw rate to its inner loop (agents/hybrid.py)
 ALGOS = ("ppo", "sac", "ppo_residual", "ppo_yawrate", "sac_residual")
@@ -120,6 +120,7 @@ def load_hyperparams(algo, env_id, path=None):
         entry = {**load_hyperparams(base, env_id), **entry}
     for key, kind in (("n_timesteps", (int, float)), ("n_envs", int), ("env_kwargs", dict), ("normalize", dict),
                       ("eval_freq", int), ("n_eval_episodes", int), ("train_on", str), ("residual_scale", float),
+                      ("residual_on", str),
                       ("yaw_rate_max_deg", (int, float)), ("features", list), ("action_rate_penalty", (int, float))):
         if key in entry and not isinstance(entry[key], kind):
             raise ValueError(f"{path}: {env_id}.{key} must be {kind}, got {entry[key]!r}")
@@ -166,9 +167,10 @@ def training_distribution(name):
     return json.loads(json.dumps(kwargs))          # lists, as a YAML file would give them
 
 
-def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=None, yaw_rate_max=None,
-              features=(), action_rate_penalty=None):
-    """The SB3 vector env of a run: the native env, then the residual hybrid's reference action (or the
+def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=None, residual_on=None,
+              yaw_rate_max=None, features=(), action_rate_penalty=None):
+    """The SB3 vector env of a run: the native env, then the residual hybrid's reference action (on the
+    reference, or the stronger analytic law `residual_on` names; or the
     yaw-rate hybrid's inner loop, `yaw_rate_max` rad/s) and the observation features (`agents.features`)
     appended to the observation, the action-rate penalty (`agents.shaping`; none if None), then the
     episode monitor."""
@@ -182,7 +184,7 @@ def make_venv(env_id, n_envs, env_kwargs, seed, reset_seed=None, residual_scale=
     if residual_scale is not None:
         from agents.hybrid import ResidualVecEnv
 
-        venv = ResidualVecEnv(venv, residual_scale)
+        venv = ResidualVecEnv(venv, residual_scale, residual_on)
     if yaw_rate_max is not None:
         from agents.hybrid import YawRateVecEnv
 
@@ -329,6 +331,8 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     for suffix, key in HYBRID_KEYS.items():
         if (key in entry) != algo.endswith(suffix):
             raise ValueError(f"{algo}: {key} belongs to the *{suffix} algorithms (and they need it)")
+    if entry.get("residual_on") is not None and not algo.endswith("_residual"):
+        raise ValueError(f"{algo}: residual_on belongs to the *_residual algorithms")
     smoothness = None
     if entry.get("actor_smoothness") is not None:         # null: off
         from agents.smoothness import validate_smoothness
@@ -359,7 +363,7 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
     set_random_seed(seed)
     features = entry.get("features", [])
     penalty = entry.get("action_rate_penalty") or None              # 0: off
-    hybrid = {"residual_scale": residual, "yaw_rate_max": yaw_rate_max}
+    hybrid = {"residual_scale": residual, "residual_on": entry.get("residual_on"), "yaw_rate_max": yaw_rate_max}
     venv = make_venv(env_id, n_envs, env_kwargs, seed, features=features, action_rate_penalty=penalty, **hybrid)
     # training-only shaping: the evaluations score the task's reward, through the same chain of wrappers
     # (SB3 copies the normalisation statistics along it), the penalty's at weight 0

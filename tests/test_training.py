@@ -457,6 +457,33 @@ def test_a_zero_residual_flies_the_reference_controller_exactly():
         train("ppo", timesteps=64, overrides={"residual_scale": 0.3}, progress_bar=False)
 
 
+def test_a_zero_residual_on_a_stronger_law_flies_that_law_exactly():
+    from agents.evaluation import STRONGER
+    from agents.hybrid import ResidualVecEnv
+    from parafoil_env.envs.sb3 import ParafoilSB3VecEnv
+
+    env_id, law = "Parafoil9DOF-Heading-v0", "NDI + pumped turns"
+    alone = ParafoilSB3VecEnv(env_id, num_envs=3, frame_skip=5)
+    hybrid = ResidualVecEnv(ParafoilSB3VecEnv(env_id, num_envs=3, frame_skip=5), 1.0, on=law)
+    alone.seed(5)
+    hybrid.seed(5)
+    reference = STRONGER["heading"][law](alone)
+    obs, augmented = alone.reset(), hybrid.reset()
+    pumped = 0
+    for _ in range(200):
+        action, _ = reference.predict(obs)
+        np.testing.assert_array_equal(augmented[:, -2:], action)
+        pumped += int(np.sum(action[:, 0] > -1.0))                   # the law's symmetric brake, not NDI's none
+        obs, r1, _, _ = alone.step(action)
+        augmented, r2, _, _ = hybrid.step(np.zeros((3, 2)))
+        np.testing.assert_array_equal(r1, r2)
+    assert pumped > 0
+    with pytest.raises(ValueError, match="residual_on must name one of"):
+        ResidualVecEnv(ParafoilSB3VecEnv(env_id, num_envs=1), 1.0, on="NDI (best)")
+    with pytest.raises(ValueError, match="residual_on belongs"):
+        train("ppo", env_id, timesteps=64, overrides={"residual_on": law}, progress_bar=False)
+
+
 def test_the_yaw_rate_hybrid_flies_the_commanded_yaw_rate_through_ndis_inner_loop():
     from agents.hybrid import YawRateVecEnv
     from parafoil_env.envs.sb3 import ParafoilSB3VecEnv
