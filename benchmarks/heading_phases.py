@@ -9,8 +9,9 @@ is split by the ideal turn's phase (`phase_split`): the steps where the ideal tu
 error above 0.5 deg), and those where it has arrived, in the first 5 s after arrival and later; the three
 parts add up to the score. Beside them, how the controller flies the symmetric brake in each phase: its
 mean position and its travel per second (the actuator's position, full travel 1). The reference (NDI)
-holds it at 0. Scenarios: the validation seeds by default (`agents.benchmark.VALIDATION_SEED`), as for
-design ablations; `--base-seed 100000` gives the benchmark's test scenarios.
+holds it at 0; the stronger analytic law beside it (`agents.evaluation.STRONGER`) pumps it while turning.
+Scenarios: the validation seeds by default (`agents.benchmark.VALIDATION_SEED`), as for design ablations;
+`--base-seed 100000` gives the benchmark's test scenarios.
 """
 
 import argparse
@@ -20,7 +21,15 @@ import numpy as np
 import yaml
 
 from agents.benchmark import CHECKPOINTS, VALIDATION_SEED, chosen_checkpoint, controller_for, pretrained_path
-from agents.evaluation import CONDITIONS, REFERENCES, env_options_of, ideal_turn, make_eval_env, run_episodes
+from agents.evaluation import (
+    CONDITIONS,
+    REFERENCES,
+    STRONGER,
+    env_options_of,
+    ideal_turn,
+    make_eval_env,
+    run_episodes,
+)
 from parafoil_env.envs.tasks.heading import min_time_error
 
 ENV_ID = "Parafoil9DOF-Heading-v0"
@@ -82,7 +91,7 @@ def main():
     parser.add_argument("--base-seed", type=int, default=VALIDATION_SEED)
     args = parser.parse_args()
     name, reference = REFERENCES["heading"]
-    controllers = {name: reference}
+    controllers = {name: reference, **STRONGER["heading"]}
     for algo in args.pretrained:
         path = pretrained_path(algo, ENV_ID)
         controllers[f"{algo} (pretrained)"] = controller_for(algo, ENV_ID, path.with_suffix(".zip"),
