@@ -29,8 +29,9 @@ def test_rebased_on_the_reference_is_the_stored_benchmark(stored):
 
 
 def test_rebased_on_another_row_judges_every_learner_against_it(stored):
-    rebased = against_row.rebased(stored, "NDI + pumped turns")
-    assert rebased and all(key.startswith("Parafoil9DOF-Heading-v0|") for key in rebased)   # heading's row only
+    some = {k: v for k, v in stored.items() if k.endswith("|mismatch")}       # one condition of each task
+    rebased = against_row.rebased(some, "NDI + pumped turns")
+    assert list(rebased) == ["Parafoil9DOF-Heading-v0|mismatch"]                  # heading's row only
     for key, entry in rebased.items():
         row = benchmark.score(stored[key]["controllers"]["NDI + pumped turns"], "heading_excess_deg", "heading")
         assert entry["reference"] == {"name": "NDI + pumped turns", "iqm": benchmark.iqm_ci([row])[0],
