@@ -31,7 +31,7 @@ def reference_factory(env_id, on=None):
     if on is None:
         return REFERENCES[task][1]
     if on not in STRONGER.get(task, {}):
-        raise ValueError(f"residual_on must name one of {sorted(STRONGER.get(task, {}))} for {env_id}, got {on!r}")
+        raise ValueError(f"{on!r} is none of the stronger analytic laws of {env_id}: {sorted(STRONGER.get(task, {}))}")
     return STRONGER[task][on]
 
 

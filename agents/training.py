@@ -28,7 +28,7 @@ import yaml
 
 RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "eval_freq", "n_eval_episodes", "train_on",
             "residual_scale", "residual_on", "yaw_rate_max_deg", "features", "action_rate_penalty",
-            "actor_smoothness", "exploration_noise")
+            "actor_smoothness", "exploration_noise", "warm_start")
 # "<algo>_residual": the algorithm as a residual on the task's reference controller; "<algo>_yawrate": the
 # algorithm as the outer loop of NDI, commanding a yaw rate to its inner loop (agents/hybrid.py)
 ALGOS = ("ppo", "sac", "ppo_residual", "ppo_yawrate", "sac_residual")
@@ -340,6 +340,11 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
         if base_algorithm(algo) != "sac":
             raise ValueError(f"actor_smoothness is a term of SAC's actor, not of {algo}")
         smoothness = validate_smoothness(entry["actor_smoothness"])
+    warm = None
+    if entry.get("warm_start") is not None:                 # null: off
+        from agents.warm_start import validate_warm_start
+
+        warm = validate_warm_start(entry["warm_start"], algo, backend)
     residual = entry.get("residual_scale")
     yaw_rate_max = math.radians(entry["yaw_rate_max_deg"]) if "yaw_rate_max_deg" in entry else None
     total = int(timesteps if timesteps is not None else entry.get("n_timesteps", 100_000))
@@ -390,6 +395,10 @@ def train(algo, env_id="Parafoil9DOF-Heading-v0", timesteps=None, seed=0, n_envs
             model = cls(policy, venv, seed=seed, device=device, verbose=verbose, **algo_kwargs)
         except TypeError as err:
             raise ValueError(f"bad {algo} hyperparameters for {env_id}: {err}") from err
+        if warm is not None:
+            from agents.warm_start import warm_start
+
+            warm_start(model, env_id, warm, seed, run)
     eval_venv = VecNormalize(eval_venv, training=False, norm_reward=False,
                              **{k: v for k, v in normalize.items() if k not in ("norm_reward", "training")})
     model.set_logger(configure(str(run), ["csv", "tensorboard"] + (["stdout"] if verbose else [])))

@@ -478,7 +478,7 @@ def test_a_zero_residual_on_a_stronger_law_flies_that_law_exactly():
         augmented, r2, _, _ = hybrid.step(np.zeros((3, 2)))
         np.testing.assert_array_equal(r1, r2)
     assert pumped > 0
-    with pytest.raises(ValueError, match="residual_on must name one of"):
+    with pytest.raises(ValueError, match="is none of the stronger analytic laws"):
         ResidualVecEnv(ParafoilSB3VecEnv(env_id, num_envs=1), 1.0, on="NDI (best)")
     with pytest.raises(ValueError, match="residual_on belongs"):
         train("ppo", env_id, timesteps=64, overrides={"residual_on": law}, progress_bar=False)
