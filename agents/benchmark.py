@@ -343,6 +343,23 @@ def training_runs(results):
                               for run in rl.get("runs", ())))
 
 
+def training_runs_section(results, out):
+    """The 'Training runs' section of benchmark.md, and out/learning_curves.png: the learned rows' runs as
+    out/training_runs.json records them, refreshed from the runs on this machine. Empty, and no figure, where
+    the record holds none of them (analytic or pretrained rows only, or an update on a machine without the
+    runs and with no record)."""
+    runs = training_runs(results)
+    present = [run for run in runs if Path(run, "progress.csv").exists()]
+    path = out / "training_runs.json"
+    record = run_record.add(present, path) if present else run_record.load(path)
+    shown = {run: record[run] for run in runs if run in record}
+    if not shown:
+        return ""
+    prefixes = tuple(dict.fromkeys(f"{Path(run).parent}/" for run in shown))
+    run_record.plot(shown, out / "learning_curves.png", prefixes)
+    return "\n## Training runs\n\n" + run_record.training_times(shown, prefixes)
+
+
 HEIGHT_LOSS_LIMIT_S = task_for("height_loss").max_episode_seconds
 
 
@@ -693,14 +710,7 @@ def main(argv=None):
     table = markdown(results, args.episodes, args.base_seed)
     learned = any(entry["rl"] for entry in results.values())       # an update keeps the stored learners
     summary = report_head(results) if learned else ""
-    times = ""
-    if runs := training_runs(results):   # none: analytic or pretrained rows only, no learning curves to draw
-        present = [run for run in runs if Path(run, "progress.csv").exists()]
-        record = run_record.add(present, args.out / "training_runs.json")
-        shown = {run: record[run] for run in runs if run in record}
-        prefixes = tuple(dict.fromkeys(f"{Path(run).parent}/" for run in shown))
-        times = "\n## Training runs\n\n" + run_record.training_times(shown, prefixes)
-        run_record.plot(shown, args.out / "learning_curves.png", prefixes)
+    times = training_runs_section(results, args.out)
     (args.out / "benchmark.md").write_text(f"# Benchmark\n\n{summary}{table}\nEvaluation time "
                                            f"{time.time() - started:.0f} s{note}.\n" + times)
     if learned:

@@ -318,6 +318,14 @@ def test_an_update_replaces_only_the_evaluated_algorithms_rows():
     assert merged["controllers"]["stronger law"] == [{"miss_m": 0.5}] and merged["rl"] == stored["task|nominal"]["rl"]
 
 
+def test_an_update_without_the_runs_or_their_record_writes_no_training_section(tmp_path):
+    """Stored learned rows whose runs are not on this machine, in a results folder with no record of
+    them: no section, no figure, no empty record (it once stopped an update after its evaluations)."""
+    results = {"task|nominal": {"rl": {"ppo": {"runs": [str(tmp_path / "absent" / "ppo_heading_seed0")]}}}}
+    assert benchmark.training_runs_section(results, tmp_path) == ""
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
 def test_a_learners_summary_is_its_seeds_rows_recomputed_and_seeds_of_two_results_pool():
     """The committed heading `strong` rows' `rl` entries are `learner_summary` of their own rows to the last
     digit; `pool_seeds` of two results is the summary of all their seeds, and refuses a seed in both or another
