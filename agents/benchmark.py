@@ -42,7 +42,7 @@ from agents.evaluation import (
 )
 from agents.features import Features
 from agents.hybrid import ResidualController, YawRateController
-from agents.training import ALGOS, base_algorithm, run_name
+from agents.training import ALGOS, base_algorithm, load_hyperparams, run_name
 from baselines.landing import PrecisionLandingPolicy
 from baselines.policies import LandingPolicy, NDIHeadingPolicy, OrbitPolicy
 from parafoil_env.envs import ENV_IDS, task_for
@@ -341,6 +341,14 @@ def training_runs(results):
     each row names its own), in order of first appearance."""
     return list(dict.fromkeys(run for entry in results.values() for rl in entry["rl"].values()
                               for run in rl.get("runs", ())))
+
+
+def quick_warm_start(algo, env_id):
+    """`--quick`'s overrides: an entry's warm start cut to one round just long enough (its law kept)."""
+    from agents.warm_start import TAIL
+
+    warm = load_hyperparams(algo, env_id).get("warm_start")
+    return {} if warm is None else {"warm_start": {**warm, "rounds": 1, "steps": TAIL + 1, "epochs": 1}}
 
 
 def training_runs_section(results, out):
@@ -696,7 +704,7 @@ def main(argv=None):
             for algo in ALGOS:
                 steps = 600 if base_algorithm(algo) == "sac" else 4096
                 train(algo, env_id, steps, 0, None, None, f"{args.runs}/{run_name(algo, env_id, 0)}",
-                      progress_bar=False, checkpoint_freq=10**9)
+                      progress_bar=False, checkpoint_freq=10**9, overrides=quick_warm_start(algo, env_id))
     results = benchmark(args.env, args.conditions, args.episodes, args.runs, args.seeds, args.pretrained,
                         base_seed=args.base_seed, baselines_only=args.baselines_only, algos=args.algos,
                         checkpoint=args.checkpoint, workers=args.workers, n_validation=args.validation_episodes)

@@ -52,3 +52,13 @@ def test_an_unknown_law_is_refused(tmp_path):
     with pytest.raises(ValueError, match="is none of the stronger analytic laws"):
         train("ppo", ENV_ID, timesteps=0, n_envs=2, output=tmp_path, progress_bar=False,
               overrides={"warm_start": {"law": "NDI (paper)", "steps": 101, "rounds": 1, "epochs": 1}})
+
+
+def test_the_quick_benchmark_cuts_the_shipped_warm_start_to_one_short_round():
+    from agents.benchmark import quick_warm_start
+    from agents.training import load_hyperparams
+
+    shipped = load_hyperparams("ppo", ENV_ID)["warm_start"]
+    assert shipped["law"] == LAW
+    assert quick_warm_start("ppo", ENV_ID) == {"warm_start": {"law": LAW, "rounds": 1, "steps": 101, "epochs": 1}}
+    assert quick_warm_start("sac", ENV_ID) == {} == quick_warm_start("ppo_yawrate", ENV_ID)

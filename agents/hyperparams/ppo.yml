@@ -1,6 +1,6 @@
 # PPO hyperparameters per environment (rl-zoo3 style). Keys other than the run's own
 # (agents/training.py:RUN_KEYS: n_timesteps, n_envs, env_kwargs, normalize, eval_freq, n_eval_episodes,
-# train_on, residual_scale, yaw_rate_max_deg, features, action_rate_penalty, exploration_noise) go to
+# train_on, residual_scale, yaw_rate_max_deg, features, action_rate_penalty, exploration_noise, warm_start) go to
 # stable_baselines3.PPO.
 # train_on: one agent for all benchmark conditions: `benchmark` draws the wind, turbulence and plant each from its
 # range (agents/evaluation.py:TRAINING_MIX), `conditions` one of the four conditions per episode.
@@ -36,10 +36,15 @@ Parafoil9DOF-Heading-v0: &defaults
   env_kwargs: {frame_skip: 5, reward_weights: {precision: 2.0}, air_data: estimated}
   eval_freq: 100000
   n_eval_episodes: 16
+  # heading: warm-started on the analytic law NDI + pumped turns (agents/warm_start.py: behaviour cloning with
+  # DAgger, 384k env steps before PPO's 5M): 5.443 deg on validation against 6.839, the mean of five seeds; the
+  # law itself scores 5.194 and the warm start alone 5.35, so the gain is the law's, not PPO's (docs/TRAINING.md)
+  warm_start: {law: NDI + pumped turns, rounds: 4, steps: 1500, epochs: 10}
 
 Parafoil9DOF-HeightLoss-v0:
   <<: *defaults
   train_on: benchmark
+  warm_start: null        # heading's law is heading's (a warm start here not tried)
   # the former defaults (heading's changes not tried here: 64 x 64, the learning rate constant)
   learning_rate: 3.0e-4
   policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}
@@ -56,6 +61,7 @@ Parafoil9DOF-HeightLoss-v0:
 Parafoil9DOF-LandingZone-v0:
   <<: *defaults
   train_on: benchmark
+  warm_start: null        # heading's law is heading's
   # 128 x 128 as heading: final models 51.0-59.6 m on validation (mean over the conditions) against
   # 55.8-62.6 m with 64 x 64, every seed better (docs/TRAINING.md); the learning rate constant
   learning_rate: 3.0e-4

@@ -11,6 +11,8 @@
 Parafoil9DOF-Heading-v0:
   base: ppo
   yaw_rate_max_deg: 15.0
+  # ppo.yml's heading warm start teaches a plain PPO policy the brakes; this agent commands a yaw rate
+  warm_start: null
   # the independent ranges it was trained on (ppo.yml's heading entry trains on the four conditions since)
   train_on: benchmark
   # 3M (ppo.yml: 5M; about 15 min per run here, NDI's inner loop in Python): at 1.5M four of five seeds still
