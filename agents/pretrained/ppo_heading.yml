@@ -52,6 +52,11 @@ hyperparameters:
     - 128
     - 128
   train_on: conditions
+  warm_start:
+    epochs: 10
+    law: NDI + pumped turns
+    rounds: 4
+    steps: 1500
 n_envs: 64
-seed: 2
+seed: 1
 timesteps: 5000000
