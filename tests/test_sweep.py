@@ -39,12 +39,19 @@ def cluster():
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
     """`--hyperparams` of the shipped PPO heading entry with 2 evaluation episodes instead of 16 (the
-    evaluations were most of a trial's time) and 16 envs instead of 64 (one 2048-step rollout); the
-    node-removal test keeps the shipped file."""
+    evaluations were most of a trial's time), 16 envs instead of 64 (one 2048-step rollout) and its warm start
+    cut to one short round (`--quick`'s); the node-removal test keeps the rest of the shipped entry."""
+    return shipped_heading_file(tmp_path_factory.mktemp("hyperparams"), n_eval_episodes=2, n_envs=16)
+
+
+def shipped_heading_file(folder, **changes):
+    """`--hyperparams` of the shipped PPO heading entry, its warm start cut as `--quick` cuts it, with `changes`."""
+    from agents.benchmark import quick_warm_start
     from agents.training import load_hyperparams
 
-    path = tmp_path_factory.mktemp("hyperparams") / "ppo.yml"
-    entry = {**load_hyperparams("ppo", HEADING), "n_eval_episodes": 2, "n_envs": 16}
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / "ppo.yml"
+    entry = {**load_hyperparams("ppo", HEADING), **quick_warm_start("ppo", HEADING), **changes}
     path.write_text(yaml.safe_dump({HEADING: entry}))
     return ("--hyperparams", str(path))
 
@@ -106,7 +113,8 @@ def test_a_node_removed_mid_sweep_loses_no_trial(cluster, tmp_path):
     extra = cluster.add_node(num_cpus=1, node_ip_address=LOOPBACK)
     cluster.wait_for_nodes()
     proc = subprocess.Popen(sweep_command(cluster, tmp_path, "--algos", "ppo", "--envs", HEADING, "--seeds",
-                                          "0", "1", "2", "--timesteps", "12288", "--checkpoint-freq", "4096"),
+                                          "0", "1", "2", "--timesteps", "12288", "--checkpoint-freq", "4096",
+                                          *shipped_heading_file(tmp_path / "hyperparams")),
                             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env={**os.environ, "PYTHONPATH": str(ROOT)})
     runs = [tmp_path / f"ppo_heading_seed{s}" for s in range(3)]
