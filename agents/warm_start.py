@@ -27,7 +27,8 @@ def validate_warm_start(entry, algo, backend):
     if algo != "ppo":
         raise ValueError(f"warm_start teaches a plain PPO policy, not {algo}")
     if backend != "sb3":
-        raise ValueError("warm_start needs the sb3 backend (it fits the torch policy)")
+        raise ValueError("warm_start needs the sb3 backend (it fits the torch policy); on sbx set warm_start: null "
+                         "to train without it")
     if not isinstance(entry, dict) or set(entry) - set(KEYS):
         raise ValueError(f"warm_start must be a mapping of {sorted(KEYS)}, got {entry!r}")
     settings = {"law": None, "rounds": 4, "steps": 1500, "epochs": 10, **entry}

@@ -9,7 +9,7 @@ from stable_baselines3 import PPO
 from agents.training import train
 
 HEADING = "Parafoil9DOF-Heading-v0"
-TINY = {"n_steps": 64, "batch_size": 64, "n_epochs": 1, "policy_kwargs": {"log_std_init": -1.0}}
+TINY = {"n_steps": 64, "batch_size": 64, "n_epochs": 1, "policy_kwargs": {"log_std_init": -1.0}, "warm_start": None}
 
 
 def test_the_noise_cap_falls_linearly_over_the_run_and_holds_the_policy_below_it(tmp_path):
@@ -29,7 +29,7 @@ def test_the_noise_cap_falls_linearly_over_the_run_and_holds_the_policy_below_it
 
 @pytest.mark.parametrize("settings, algo, extra, match", [
     ({"final_log_std": -2.0}, "sac", {"learning_starts": 10}, "not sac's"),
-    ({"final_log_std": -2.0}, "ppo", {"backend": "sbx"}, "backend 'sbx'"),
+    ({"final_log_std": -2.0}, "ppo", {"backend": "sbx", "warm_start": None}, "backend 'sbx'"),
     ({"final_log_std": 0.0}, "ppo", {}, "at most log_std_init"),
     ({"final_log_std": float("nan")}, "ppo", {}, "finite final_log_std"),
     ({"final": -2.0}, "ppo", {}, "final_log_std: f"),

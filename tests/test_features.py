@@ -150,7 +150,7 @@ def test_the_previous_observation_feature_is_the_step_befores_and_an_episodes_fi
 
 def test_an_agent_with_the_previous_observation_sees_what_its_training_env_showed(tmp_path):
     run = train("ppo", HEADING, timesteps=128, n_envs=2, output=tmp_path / "ppo", progress_bar=False,
-                overrides={"features": ["previous_observation"], "n_steps": 64, "batch_size": 64})
+                overrides={"features": ["previous_observation"], "n_steps": 64, "batch_size": 64, "warm_start": None})
     agent = controller_for("ppo", HEADING, run / "final_model.zip", run / "vecnormalize.pkl")(None)
     seen = []
     predict = agent.model.predict

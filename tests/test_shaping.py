@@ -51,7 +51,7 @@ def test_a_run_with_the_penalty_evaluates_through_the_same_wrappers_at_weight_0(
 
     run = train("ppo", "Parafoil9DOF-Heading-v0", timesteps=256, n_envs=2, output=tmp_path / "run", progress_bar=False,
                 overrides={"action_rate_penalty": 0.5, "n_steps": 64, "batch_size": 64, "eval_freq": 128,
-                           "n_eval_episodes": 1})
+                           "n_eval_episodes": 1, "warm_start": None})
     evaluations = np.load(run / "evaluations.npz")
     assert evaluations["results"].shape == (2, 1)
     venv = make_venv("Parafoil9DOF-Heading-v0", 2, {"frame_skip": 5}, 0, action_rate_penalty=0.0)

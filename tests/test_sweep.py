@@ -166,7 +166,7 @@ def test_the_retries_of_a_diverged_trial_do_not_train_again(cluster, tmp_path):
 
     hyper = tmp_path / "diverging.yml"
     hyper.write_text(f"{HEADING}: {{base: ppo, learning_rate: 1.0e+6, n_steps: 64, batch_size: 64, n_envs: 2, "
-                     "n_eval_episodes: 2}\n")
+                     "n_eval_episodes: 2, warm_start: null}\n")
     rows = run_sweep(cluster, tmp_path / "sweep", "--algos", "ppo", "--envs", HEADING, "--seeds", "0",
                      "--timesteps", "2048", "--hyperparams", str(hyper))
     assert [r["status"] for r in rows] == ["ERROR"]

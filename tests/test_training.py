@@ -49,7 +49,7 @@ def test_train_on_conditions_trains_on_the_benchmarks_conditions_and_a_bad_name_
 
     file = tmp_path / "conditions.yml"
     file.write_text("Parafoil9DOF-Heading-v0: {base: ppo, train_on: conditions, n_envs: 4, n_steps: 16, "
-                    "batch_size: 32, n_eval_episodes: 1}\n")
+                    "batch_size: 32, n_eval_episodes: 1, warm_start: null}\n")
     run = train("ppo", timesteps=64, hyperparams=file, output=tmp_path / "run", progress_bar=False)
     env_kwargs = yaml.safe_load((run / "config.yml").read_text())["hyperparameters"]["env_kwargs"]
     assert env_kwargs["condition_mix"] == json.loads(json.dumps(list(CONDITIONS.values())))
@@ -62,10 +62,11 @@ def test_train_on_conditions_trains_on_the_benchmarks_conditions_and_a_bad_name_
 def test_an_entry_based_on_another_algorithms_takes_its_settings_under_its_own(tmp_path):
     heading = "Parafoil9DOF-Heading-v0"
     hybrid, plain = load_hyperparams("ppo_yawrate", heading), load_hyperparams("ppo", heading)
-    own = ("yaw_rate_max_deg", "n_timesteps", "train_on")
+    own = ("yaw_rate_max_deg", "n_timesteps", "train_on", "warm_start")
     assert {k: v for k, v in hybrid.items() if k not in own} == {k: v for k, v in plain.items() if k not in own}
     assert hybrid["yaw_rate_max_deg"] == 15.0 and hybrid["n_timesteps"] == 3000000 != plain["n_timesteps"]
     assert hybrid["train_on"] == "benchmark" != plain["train_on"]
+    assert hybrid["warm_start"] is None and plain["warm_start"]["law"] == "NDI + pumped turns"   # brakes, not yaw rates
     bad = tmp_path / "bad.yml"
     bad.write_text(f"{heading}: {{base: dqn}}\n")
     with pytest.raises(ValueError, match="base must be one of"):
@@ -75,7 +76,7 @@ def test_an_entry_based_on_another_algorithms_takes_its_settings_under_its_own(t
 def test_a_linear_learning_rate_falls_to_zero_over_the_run_and_loads_with_the_model(tmp_path):
     from stable_baselines3 import PPO
 
-    tiny = {"n_steps": 64, "batch_size": 64, "n_epochs": 1, "learning_rate": "lin_1e-3"}
+    tiny = {"n_steps": 64, "batch_size": 64, "n_epochs": 1, "learning_rate": "lin_1e-3", "warm_start": None}
     run = train("ppo", timesteps=4 * 2 * 64, n_envs=2, output=tmp_path / "run", progress_bar=False, overrides=tiny)
     rates = [float(r["train/learning_rate"]) for r in csv.DictReader(open(run / "progress.csv"))
              if r.get("train/learning_rate")]
@@ -92,7 +93,8 @@ def test_a_diverging_run_stops_with_a_clear_message(tmp_path):
     """A learning rate of 1e6 makes PPO's network NaN within a few updates: train.py says the training
     diverged, at which step, and where its last checkpoint is (exit 1, no usage message)."""
     hyper = tmp_path / "diverging.yml"
-    hyper.write_text("Parafoil9DOF-Heading-v0: {base: ppo, learning_rate: 1.0e+6, n_steps: 64, batch_size: 64}\n")
+    hyper.write_text("Parafoil9DOF-Heading-v0: {base: ppo, learning_rate: 1.0e+6, n_steps: 64, batch_size: 64, "
+                     "warm_start: null}\n")
     proc = subprocess.run([sys.executable, "train.py", "--algo", "ppo", "--timesteps", "2048", "--n-envs", "2",
                            "--hyperparams", str(hyper), "--output", str(tmp_path / "run"), "--no-progress"],
                           capture_output=True, text=True)
@@ -534,7 +536,8 @@ def test_an_agent_is_evaluated_with_the_air_data_it_was_trained_on(tmp_path):
 
     heading = "Parafoil9DOF-Heading-v0"
     run = train("ppo", heading, 256, n_envs=2, output=tmp_path / "ppo", progress_bar=False,
-                overrides={"n_steps": 64, "batch_size": 128, "n_epochs": 1}, env_kwargs={"air_data": "local"})
+                overrides={"n_steps": 64, "batch_size": 128, "n_epochs": 1, "warm_start": None},
+                env_kwargs={"air_data": "local"})
     make = benchmark.controller_for("ppo", heading, run / "final_model.zip", run / "vecnormalize.pkl")
     assert make.env_options == {"air_data": "local"}
     seen = []
