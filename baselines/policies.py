@@ -122,12 +122,11 @@ class PumpedTurnNDIPolicy(NDIHeadingPolicy):
     def controls(self, i, ctl):
         e = self.engine
         x, command = e.sim.X[i], e.task_var("command_rad")[i]
-        ctl.delta_s = e.sim.B[i, 0]
-        delta_a = ctl.command(x, psi_cmd=command, wind=self.inversion_wind(i))
         error = wrap_angle(command - x[8])
         if abs(error) > self.switch:
             return float(pumped_delta_s(x)), math.copysign(DELTA_A_MAX, error)
-        return 0.0, delta_a
+        ctl.delta_s = e.sim.B[i, 0]
+        return 0.0, ctl.command(x, psi_cmd=command, wind=self.inversion_wind(i))
 
 
 class YawRateInnerLoop(EnginePolicy):
